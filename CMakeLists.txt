@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.20)
+# C as well as CXX: Debian's VTK config needs MPI's C target.
+project(rockjoint VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_compile_options(-Wall -Wextra)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+include(Require)
+
+rj_require(Eigen3 3.3 NO_MODULE DEBIAN libeigen3-dev)
+rj_require(assimp DEBIAN libassimp-dev)
+rj_require(Boost 1.74 COMPONENTS program_options DEBIAN libboost-program-options-dev)
+rj_require(GTest DEBIAN "libgtest-dev libgmock-dev")
+rj_require(OpenMP DEBIAN "g++ (libgomp)")
+rj_require(VTK 9 COMPONENTS CommonCore CommonDataModel IOXML IOImage RenderingCore
+           RenderingOpenGL2 InteractionStyle RenderingFreeType ChartsCore ViewsContext2D
+           RenderingContextOpenGL2 DEBIAN libvtk9-dev)
+find_package(PkgConfig QUIET)
+if(NOT PkgConfig_FOUND)
+  message(FATAL_ERROR "rockjoint: pkg-config not found: install the Debian package pkg-config")
+endif()
+pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
+if(NOT OSMESA_FOUND)
+  message(FATAL_ERROR "rockjoint: OSMesa not found: install the Debian package libosmesa6-dev")
+endif()
+
+add_subdirectory(src)
+add_subdirectory(render)
+add_subdirectory(tools)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,11 @@
+# The off-screen renderer: VTK drawing into an OSMesa context the program owns.
+file(GLOB_RECURSE RJ_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(RJ_RENDER_SOURCES)
+  add_library(rockjoint_render STATIC ${RJ_RENDER_SOURCES})
+  target_include_directories(rockjoint_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  target_link_libraries(rockjoint_render PUBLIC rockjoint ${VTK_LIBRARIES} PkgConfig::OSMESA)
+  vtk_module_autoinit(TARGETS rockjoint_render MODULES ${VTK_LIBRARIES})
+else()
+  add_library(rockjoint_render INTERFACE)
+  target_link_libraries(rockjoint_render INTERFACE rockjoint)
+endif()

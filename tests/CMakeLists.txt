@@ -1,0 +1,11 @@
+# One GoogleTest executable per tests/test_*.cpp, each test registered with ctest.
+include(GoogleTest)
+file(GLOB RJ_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${RJ_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE rockjoint rockjoint_render rockjoint_cli GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE RJ_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                                             RJ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()

@@ -1,0 +1,30 @@
+#pragma once
+// What every rockjoint tool shares: one error line and a non-zero exit on failure,
+// --help/--version handling, unit-aware option values.
+#include <boost/program_options.hpp>
+#include <functional>
+#include <string>
+
+#include "model/units.hpp"
+
+namespace rj::cli {
+
+namespace po = boost::program_options;
+
+// Runs a tool body; any exception becomes "<tool>: error: <what>" on stderr and exit code 1
+// (2 for command-line mistakes).
+int run(const char* tool, const std::function<int()>& body);
+
+// Parses argv (and, when --config FILE is given, an INI file) into vm. Handles --help
+// (prints usage, returns false) and --version. Throws po::error on bad options.
+bool parse(int argc, char** argv, const char* tool, const char* synopsis,
+           po::options_description& options, po::positional_options_description* positional,
+           po::variables_map& vm);
+
+// Option value with a unit suffix converted to SI; throws naming the option on bad input.
+double quantity(const po::variables_map& vm, const std::string& option, Dimension dim);
+
+// Progress and warnings go to stderr prefixed by the tool name.
+void info(const char* tool, const std::string& message);
+
+} // namespace rj::cli
