@@ -22,7 +22,7 @@ rj_require(GTest DEBIAN "libgtest-dev libgmock-dev")
 rj_require(OpenMP DEBIAN "g++ (libgomp)")
 rj_require(VTK 9 COMPONENTS CommonCore CommonDataModel IOXML IOImage RenderingCore
            RenderingOpenGL2 InteractionStyle RenderingFreeType ChartsCore ViewsContext2D
-           RenderingContextOpenGL2 DEBIAN libvtk9-dev)
+           RenderingContextOpenGL2 RenderingAnnotation DEBIAN libvtk9-dev)
 find_package(PkgConfig QUIET)
 if(NOT PkgConfig_FOUND)
   message(FATAL_ERROR "rockjoint: pkg-config not found: install the Debian package pkg-config")
