@@ -1,0 +1,44 @@
+#pragma once
+// Linear contact with Coulomb friction (ball-ball and ball-wall):
+//   Fn = kn u (u the overlap), Fs <- Fs - ks dus, |Fs| <= mu Fn,
+//   kn = A E*/L with A = pi min(R1,R2)^2, L = R1 + R2 (wall: L = R), ks = kn/kappa*.
+#include <algorithm>
+#include <numbers>
+
+#include "contact/kinematics.hpp"
+
+namespace rj {
+
+struct LinearContactProperties {
+  double modulus = 0.0;         // E* (Pa)
+  double stiffness_ratio = 1.0; // kappa* = kn/ks
+  double friction = 0.0;        // mu = tan(phi_p)
+
+  double normal_stiffness(double ri, double rj) const {
+    const double rmin = std::min(ri, rj);
+    return std::numbers::pi * rmin * rmin * modulus / (ri + rj);
+  }
+  double wall_normal_stiffness(double r) const { return std::numbers::pi * r * modulus; }
+};
+
+struct LinearContact {
+  Vec3 shear_force = Vec3::Zero(); // on body j, in the contact plane (N)
+
+  // Advances the contact by one step and returns the force on body j (body i gets its
+  // opposite). A contact that does not overlap carries nothing and forgets its history.
+  Vec3 update(const ContactKinematics& k, double kn, double ks, double friction, double dt) {
+    const double overlap = k.overlap();
+    if (overlap <= 0.0) {
+      shear_force.setZero();
+      return Vec3::Zero();
+    }
+    const double fn = kn * overlap;
+    shear_force = k.rotate_with_plane(shear_force, dt) - ks * k.shear_increment(dt);
+    const double limit = friction * fn;
+    const double fs = shear_force.norm();
+    if (fs > limit) shear_force *= (fs > 0.0 ? limit / fs : 0.0);
+    return fn * k.normal + shear_force;
+  }
+};
+
+} // namespace rj

@@ -1,0 +1,111 @@
+#pragma once
+// Potyondy & Cundall (2004) parallel bond: a disc of cement of radius Rb = lambda min(R1,R2)
+// glued across the contact, acting in parallel with the linear contact.
+//   Ab = pi Rb^2, Ib = pi Rb^4/4, Jb = pi Rb^4/2, knb = Eb/(R1+R2), ksb = knb/kappab.
+//   dFn = knb Ab ddn, dFs = -ksb Ab dds, dMt = -ksb Jb dthetat, dMb = -knb Ib dthetab
+//   sigma = Fn/Ab + |Mb| Rb/Ib (tension positive), tau = |Fs|/Ab + |Mt| Rb/Jb
+// It breaks in tension when sigma >= sigma_c, else in shear when tau >= tau_c, where
+// tau_c is either a strength of its own or c - (Fn/Ab) tan(phi) (Coulomb).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+#include "contact/crack.hpp"
+#include "contact/kinematics.hpp"
+
+namespace rj {
+
+struct ParallelBondProperties {
+  double radius_multiplier = 1.0; // lambda
+  double modulus = 0.0;           // Eb (Pa)
+  double stiffness_ratio = 1.0;   // kappab = knb/ksb
+  double tensile_mean = 0.0, tensile_std = 0.0; // sigma_c (Pa)
+  double shear_mean = 0.0, shear_std = 0.0;     // tau_c, or the cohesion c when coulomb (Pa)
+  bool coulomb = false;          // shear strength c - sigma tan(phi) instead of tau_c
+  double friction_angle = 0.0;   // phi (rad), with coulomb
+};
+
+// Section and stiffness of one bond, derived from its particles' radii.
+struct BondSection {
+  double radius, area, inertia, polar, kn, ks;
+  BondSection(const ParallelBondProperties& p, double ri, double rj) {
+    radius = p.radius_multiplier * std::min(ri, rj);
+    const double r2 = radius * radius;
+    area = std::numbers::pi * r2;
+    inertia = 0.25 * std::numbers::pi * r2 * r2;
+    polar = 2.0 * inertia;
+    kn = p.modulus / (ri + rj);
+    ks = kn / p.stiffness_ratio;
+  }
+};
+
+struct ParallelBond {
+  uint32_t i = 0, j = 0;           // particle indices (reordered with the particles)
+  double normal_force = 0.0;       // N, tension positive
+  double twist_moment = 0.0;       // N m, about the normal, on j
+  Vec3 shear_force = Vec3::Zero(); // N, on j
+  Vec3 bending_moment = Vec3::Zero(); // N m, on j
+  double tensile_strength = 0.0;   // Pa, drawn for this bond
+  double shear_strength = 0.0;     // Pa (tau_c, or cohesion c when coulomb)
+  CrackMode broken = CrackMode::none;
+
+  bool intact() const { return broken == CrackMode::none; }
+
+  struct Load {
+    Vec3 force;  // on j (i gets the opposite)
+    Vec3 moment; // on j, besides the moment of the force (i gets the opposite)
+  };
+
+  // Edge stresses of the current state.
+  double tensile_stress(const BondSection& s) const {
+    return normal_force / s.area + bending_moment.norm() * s.radius / s.inertia;
+  }
+  double shear_stress(const BondSection& s) const {
+    return shear_force.norm() / s.area + std::abs(twist_moment) * s.radius / s.polar;
+  }
+  double shear_limit(const ParallelBondProperties& p, const BondSection& s) const {
+    return p.coulomb ? shear_strength - normal_force / s.area * std::tan(p.friction_angle)
+                     : shear_strength;
+  }
+
+  // Advances the bond by one step. When it breaks, its forces vanish, broken names the mode,
+  // and the returned load is zero.
+  Load update(const ContactKinematics& k, const BondSection& s, const ParallelBondProperties& p,
+              double dt) {
+    shear_force = k.rotate_with_plane(shear_force, dt);
+    bending_moment = k.rotate_with_plane(bending_moment, dt);
+    normal_force += s.kn * s.area * k.normal_increment(dt);
+    shear_force -= s.ks * s.area * k.shear_increment(dt);
+    const Vec3 dtheta = k.spin * dt;
+    const double dtheta_t = dtheta.dot(k.normal);
+    twist_moment -= s.ks * s.polar * dtheta_t;
+    bending_moment -= s.kn * s.inertia * (dtheta - dtheta_t * k.normal);
+
+    const double sigma = tensile_stress(s);
+    if (sigma >= tensile_strength) {
+      break_as(CrackMode::tension);
+    } else if (shear_stress(s) >= shear_limit(p, s)) {
+      break_as(CrackMode::shear);
+    }
+    if (!intact()) return {Vec3::Zero(), Vec3::Zero()};
+    return {-normal_force * k.normal + shear_force, twist_moment * k.normal + bending_moment};
+  }
+
+  void break_as(CrackMode mode) {
+    broken = mode;
+    normal_force = twist_moment = 0.0;
+    shear_force.setZero();
+    bending_moment.setZero();
+  }
+
+  // Exchanges the roles of i and j: the stored loads are those on j, so they change sign,
+  // except the normal force and the twist about the (now reversed) normal.
+  void swap_ends() {
+    std::swap(i, j);
+    shear_force = -shear_force;
+    bending_moment = -bending_moment;
+  }
+};
+
+} // namespace rj

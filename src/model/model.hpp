@@ -1,0 +1,74 @@
+#pragma once
+// Everything that decides the next step of a simulation, in one value.
+#include <cstdint>
+#include <vector>
+
+#include "contact/crack.hpp"
+#include "contact/linear_contact.hpp"
+#include "contact/parallel_bond.hpp"
+#include "model/material.hpp"
+#include "model/particles.hpp"
+#include "model/wall.hpp"
+
+namespace rj {
+
+// A pair of particles close enough to interact before the next neighbour-list build, or
+// joined by a bond. i < j; contact forces are computed as acting on j.
+struct Pair {
+  uint32_t i, j;
+  int32_t bond; // index into Model::bonds, or -1
+};
+
+struct WallContact {
+  uint32_t particle;
+  uint32_t wall;
+  LinearContact contact;          // force on the particle
+  Vec3 force = Vec3::Zero();      // force on the particle this step (N)
+  double stiffness = 0.0;         // kn while touching this step, else 0
+};
+
+// A constant external load on one particle (e.g. a cantilever's tip load).
+struct AppliedLoad {
+  uint32_t particle; // index (renumbered when particles are reordered)
+  Vec3 force = Vec3::Zero();
+  Vec3 moment = Vec3::Zero();
+};
+
+// The neighbour structures: rebuilt from positions when a particle has moved more than half
+// the skin since the last build. Pairs are grouped by colour: within a colour no particle
+// appears twice, so a colour's pairs add their forces to the particles in parallel without
+// conflict, and every particle sums its forces in the same order whatever the thread count.
+struct Interactions {
+  std::vector<Pair> pairs;
+  std::vector<LinearContact> contacts;   // one per pair
+  std::vector<uint32_t> color_begin;     // pairs of colour c: [color_begin[c], color_begin[c+1])
+  std::vector<WallContact> wall_contacts;
+  std::vector<uint32_t> wall_rank_begin; // same grouping for wall contacts (rank per particle)
+  std::vector<Vec3> wall_point_at_build; // each wall's point at the last build
+  bool built = false;
+};
+
+struct Model {
+  Particles particles;
+  std::vector<Wall> walls;
+  std::vector<ParallelBond> bonds;
+  std::vector<Crack> cracks;
+  std::vector<AppliedLoad> loads;
+  Material material;
+  Vec3 gravity = Vec3::Zero(); // m/s2
+
+  double time = 0.0;      // s
+  int64_t step = 0;
+  double dt = 0.0;        // s; set by the solver when auto_timestep
+  bool auto_timestep = true;
+  double timestep_safety = 0.8;
+  double critical_dt = 0.0; // s, at the last neighbour-list build
+  double skin = 0.0;        // m; 0: chosen from the radii at the first build
+  bool reorder = true;      // reorder particles in space at neighbour-list builds
+  uint64_t seed = 1;        // for bond strengths and genesis
+  int64_t last_build_step = -1;
+
+  Interactions interactions;
+};
+
+} // namespace rj

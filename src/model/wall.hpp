@@ -1,0 +1,47 @@
+#pragma once
+// Planar rigid walls: infinite planes or finite rectangles, moved kinematically or by a
+// stress servo. Particles touch a wall on the side its normal points to.
+#include <string>
+
+#include "model/vec.hpp"
+
+namespace rj {
+
+struct StressServo {
+  bool active = false;
+  double target_stress = 0.0; // Pa, compression positive, on the wall's area
+  double relaxation = 0.5;    // fraction of the stress error removed per step (PFC's alpha)
+  double max_speed = 1.0;     // m/s, cap on the servo velocity
+};
+
+struct Wall {
+  std::string name;
+  Vec3 point = Vec3::Zero();      // a point on the plane; the rectangle's centre when finite
+  Vec3 normal = Vec3::UnitZ();    // unit, pointing towards the particles it holds
+  Vec3 velocity = Vec3::Zero();   // m/s
+  bool finite = false;
+  Vec3 axis_u = Vec3::UnitX();    // unit, in the plane; axis_v = normal x axis_u
+  double half_u = 0.0, half_v = 0.0; // half sizes of the rectangle (m)
+  double area = 0.0;                 // m2 over which the servo measures stress (rectangle: its own)
+  double friction = 0.0;             // Coulomb coefficient of ball-wall contacts
+  StressServo servo;
+
+  // Results of the last step (sums over its contacts in a fixed order).
+  Vec3 force = Vec3::Zero();  // total force the particles exert on the wall (N)
+  double contact_stiffness = 0.0; // sum of the normal stiffnesses of its contacts (N/m)
+  int contacts = 0;
+
+  Vec3 axis_v() const { return normal.cross(axis_u); }
+  // Signed distance of a point from the plane (positive on the particles' side).
+  double distance(const Vec3& p) const { return (p - point).dot(normal); }
+  // Whether the projection of p on the plane lies within the rectangle (always for planes).
+  bool covers(const Vec3& p, double margin = 0.0) const;
+  // Normal stress the particles exert on the wall (Pa, compression positive).
+  double normal_stress() const { return area > 0.0 ? -force.dot(normal) / area : 0.0; }
+
+  static Wall plane(std::string name, const Vec3& point, const Vec3& normal);
+  static Wall rectangle(std::string name, const Vec3& centre, const Vec3& normal, const Vec3& axis_u,
+                        double half_u, double half_v);
+};
+
+} // namespace rj

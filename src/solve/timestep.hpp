@@ -1,0 +1,19 @@
+#pragma once
+#include "model/model.hpp"
+
+namespace rj {
+
+// Critical time step: min over particles of sqrt(m/k_trans) and sqrt(I/k_rot), k the sum of
+// the stiffnesses of everything that may act on the particle before the next neighbour-list
+// build (every neighbour pair as if touching, every intact bond, every nearby wall). A
+// particle with nothing near is given one same-size neighbour, so the value stays finite.
+double critical_timestep(const Model& m);
+
+// Sets a user time step (s); throws std::invalid_argument when it exceeds the critical step.
+void set_timestep(Model& m, double dt);
+
+// Density scaling for quasi-static runs: raises each particle's inertial mass and inertia so
+// that its own critical step is at least dt/safety (gravity keeps the true mass).
+void scale_density(Model& m, double dt);
+
+} // namespace rj
