@@ -63,7 +63,9 @@ void step(Model& m) {
   const int threads = omp_get_max_threads();
   std::vector<std::vector<BrokenBond>> broken(threads);
 
-#pragma omp parallel
+  // Small models run on one thread: a barrier costs more than their whole step.
+  const bool parallel = n + in.pairs.size() > 4096;
+#pragma omp parallel if (parallel)
   {
     const int tid = omp_get_thread_num();
 #pragma omp for schedule(static)

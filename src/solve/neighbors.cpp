@@ -203,7 +203,7 @@ bool update_neighbors(Model& m) {
     const double limit = 0.25 * m.skin * m.skin;
     double moved = 0.0;
     const Particles& p = m.particles;
-#pragma omp parallel for reduction(max : moved) schedule(static)
+#pragma omp parallel for reduction(max : moved) schedule(static) if (p.size() > 4096)
     for (size_t k = 0; k < p.size(); ++k) moved = std::max(moved, (p.x[k] - p.x_ref[k]).squaredNorm());
     // Walls move too: a wall that has travelled half the skin may meet particles not listed.
     if (in.wall_point_at_build.size() != m.walls.size()) {
