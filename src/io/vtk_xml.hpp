@@ -52,6 +52,14 @@ struct PolyData {
 // inconsistent sizes (an array whose tuple count does not match its points or cells).
 void write_vtp(const std::filesystem::path& path, const PolyData& data);
 
+// For callers that trade file size for speed or need uncompressed blocks (e.g. to inspect).
+struct WriteOptions {
+  bool compress = true; // zlib blocks (vtkZLibDataCompressor); false: raw bytes
+  int level = -1;       // zlib level 1-9; -1: the measured default (see vtk_xml.cpp)
+};
+void write_vtp(const std::filesystem::path& path, const PolyData& data,
+               const WriteOptions& options);
+
 // Reads a .vtp written by write_vtp (and ordinary VTK-written PolyData with appended raw or
 // inline ascii/base64 data). Throws std::runtime_error with one clear line naming the file and
 // the problem: missing, truncated, corrupt (checksum mismatch, bad zlib stream), not VTK XML,
@@ -64,5 +72,7 @@ struct CollectionEntry {
   std::string file; // relative to the .pvd's folder
 };
 void write_pvd(const std::filesystem::path& path, const std::vector<CollectionEntry>& entries);
+// Reads the entries back (same error conventions as read_vtp).
+std::vector<CollectionEntry> read_pvd(const std::filesystem::path& path);
 
 } // namespace rj::vtk
