@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include "detect/neighbor_pairs.hpp"
@@ -188,11 +189,12 @@ void rebuild_neighbors(Model& m, bool reorder_now) {
   m.last_build_step = m.step;
   m.critical_dt = critical_timestep(m);
   if (m.auto_timestep) {
-    m.dt = m.timestep_safety * m.critical_dt;
+    m.dt = automatic_timestep(m);
   } else if (m.dt > m.critical_dt) {
-    throw std::runtime_error("the time step " + std::to_string(m.dt) +
-                             " s now exceeds the critical time step " +
-                             std::to_string(m.critical_dt) + " s (contacts stiffened)");
+    std::ostringstream msg;
+    msg << "the time step " << m.dt << " s now exceeds the critical time step " << m.critical_dt
+        << " s (new contacts stiffened the model): use a smaller or the automatic step";
+    throw std::runtime_error(msg.str());
   }
 }
 

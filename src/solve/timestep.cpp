@@ -49,19 +49,23 @@ Stiffness particle_stiffness(const Model& m) {
 
 double critical_timestep(const Model& m) {
   const Particles& p = m.particles;
-  const LinearContactProperties& c = m.material.contact;
   const Stiffness s = particle_stiffness(m);
   double dt = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < p.size(); ++k) {
     if (p.flags[k] & fixed_motion) continue;
-    double kt = s.trans[k], kr = s.rot[k];
-    if (kt <= 0.0) {
-      const double kn = c.normal_stiffness(p.r[k], p.r[k]);
-      kt = kn + kn / c.stiffness_ratio;
-      kr = kn / c.stiffness_ratio * p.r[k] * p.r[k];
-    }
-    if (kt > 0.0) dt = std::min(dt, std::sqrt(p.mass[k] / kt));
-    if (kr > 0.0) dt = std::min(dt, std::sqrt(p.inertia[k] / kr));
+    if (s.trans[k] > 0.0) dt = std::min(dt, std::sqrt(p.mass[k] / s.trans[k]));
+    if (s.rot[k] > 0.0) dt = std::min(dt, std::sqrt(p.inertia[k] / s.rot[k]));
+  }
+  return dt;
+}
+
+double unconstrained_timestep(const Model& m) {
+  const Particles& p = m.particles;
+  const LinearContactProperties& c = m.material.contact;
+  double dt = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < p.size(); ++k) {
+    const double kn = c.normal_stiffness(p.r[k], p.r[k]);
+    if (kn > 0.0) dt = std::min(dt, std::sqrt(p.mass[k] / (kn + kn / c.stiffness_ratio)));
   }
   return dt;
 }
@@ -92,7 +96,16 @@ void scale_density(Model& m, double dt) {
     p.inertia[k] = std::max(p.inertia[k], s.rot[k] * target * target);
   }
   m.critical_dt = critical_timestep(m);
-  if (m.auto_timestep) m.dt = m.timestep_safety * m.critical_dt;
+  if (m.auto_timestep) m.dt = automatic_timestep(m);
+}
+
+} // namespace rj
+
+namespace rj {
+
+double automatic_timestep(const Model& m) {
+  const double crit = std::isfinite(m.critical_dt) ? m.critical_dt : unconstrained_timestep(m);
+  return m.timestep_safety * crit;
 }
 
 } // namespace rj

@@ -5,9 +5,16 @@ namespace rj {
 
 // Critical time step: min over particles of sqrt(m/k_trans) and sqrt(I/k_rot), k the sum of
 // the stiffnesses of everything that may act on the particle before the next neighbour-list
-// build (every neighbour pair as if touching, every intact bond, every nearby wall). A
-// particle with nothing near is given one same-size neighbour, so the value stays finite.
+// build (every neighbour pair as if touching, every intact bond, every nearby wall).
+// Infinite when nothing can touch anything.
 double critical_timestep(const Model& m);
+
+// The step of a contact of each particle with a same-size sphere: what the automatic step
+// uses while nothing touches yet, so that a first contact is resolved.
+double unconstrained_timestep(const Model& m);
+
+// safety x the critical step (or the unconstrained one when that is infinite).
+double automatic_timestep(const Model& m);
 
 // Sets a user time step (s); throws std::invalid_argument when it exceeds the critical step.
 void set_timestep(Model& m, double dt);
