@@ -11,8 +11,8 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper2D.h>
-#include <vtkProperty2D.h>
 #include <vtkPropAssembly.h>
+#include <vtkProperty2D.h>
 #include <vtkScalarBarActor.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
@@ -62,7 +62,9 @@ void style(vtkTextProperty* p, Rgb c, int size) {
   p->ItalicOff();
 }
 
-int font_size(int image_height) { return std::max(12, image_height / 45); }
+int font_size(int image_height) {
+  return std::max(12, image_height / 45);
+}
 
 } // namespace
 
@@ -85,9 +87,11 @@ vtkSmartPointer<vtkProp> make_colour_bar(const ColourBar& bar, Rgb text, int ima
   actor->SetMaximumNumberOfColors(n);
   actor->SetOrientationToVertical();
   actor->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-  actor->GetPositionCoordinate()->SetValue(0.86, 0.1);
+  actor->GetPositionCoordinate()->SetValue(0.86, 0.08);
   actor->SetWidth(0.12);
   actor->SetHeight(0.8);
+  actor->SetBarRatio(0.3);
+  actor->SetVerticalTitleSeparation(font_size(image_height) / 2);
   // Without this VTK scales the text with the bar and ignores the font sizes set below.
   actor->UnconstrainedFontSizeOn();
   style(actor->GetTitleTextProperty(), text, font_size(image_height));

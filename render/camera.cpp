@@ -16,18 +16,26 @@ View parse_view(const std::string& name) {
 
 std::string to_string(View view) {
   switch (view) {
-  case View::iso: return "iso";
-  case View::top: return "top";
-  case View::front: return "front";
-  case View::section: return "section";
+  case View::iso:
+    return "iso";
+  case View::top:
+    return "top";
+  case View::front:
+    return "front";
+  case View::section:
+    return "section";
   }
   return "?";
 }
 
 namespace {
 
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec3 sub(const Vec3& a, const Vec3& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+double dot(const Vec3& a, const Vec3& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
@@ -38,8 +46,11 @@ Vec3 unit(const Vec3& a) {
 
 } // namespace
 
-Camera camera_for(View view, const std::array<double, 6>& b, double aspect, double margin) {
+Camera camera_for(View view, const std::array<double, 6>& b, double aspect, double margin,
+                  double reserve_right) {
   if (!(aspect > 0.0)) throw std::invalid_argument("image aspect must be positive");
+  if (!(reserve_right >= 0.0 && reserve_right < 0.9))
+    throw std::invalid_argument("reserve_right must be in [0, 0.9)");
   const Vec3 centre{(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2};
   Vec3 forward{0, 1, 0}, up{0, 0, 1};
   switch (view) {
@@ -72,12 +83,17 @@ Camera camera_for(View view, const std::array<double, 6>& b, double aspect, doub
   Camera cam;
   cam.parallel = true;
   const double fill = std::max(1e-6, 1.0 - 2.0 * margin);
-  cam.parallel_scale = std::max({half_h, half_w / aspect, 1e-12}) / fill;
+  const double free_aspect = aspect * (1.0 - reserve_right);
+  cam.parallel_scale = std::max({half_h, half_w / free_aspect, 1e-12}) / fill;
+  // Centre the box in the free part: move the camera right by half the reserved width.
+  const double shift = reserve_right * cam.parallel_scale * aspect;
+  const Vec3 centre_seen{centre[0] + shift * right[0], centre[1] + shift * right[1],
+                         centre[2] + shift * right[2]};
   // Far enough to be outside the box; with parallel projection the distance sets no scale.
   const double dist = 2.0 * std::max({depth, half_w, half_h, 1e-9}) + 1e-9;
-  cam.focal_point = centre;
-  cam.position = {centre[0] - forward[0] * dist, centre[1] - forward[1] * dist,
-                  centre[2] - forward[2] * dist};
+  cam.focal_point = centre_seen;
+  cam.position = {centre_seen[0] - forward[0] * dist, centre_seen[1] - forward[1] * dist,
+                  centre_seen[2] - forward[2] * dist};
   cam.view_up = up;
   return cam;
 }

@@ -25,14 +25,18 @@ struct Camera {
   Vec3 focal_point{0, 0, 0};
   Vec3 view_up{0, 1, 0};
   bool parallel = true;
-  double parallel_scale = 1.0; // half the image height, in metres, for parallel projection
+  double parallel_scale = 1.0;  // half the image height, in metres, for parallel projection
   double view_angle_deg = 30.0; // vertical, for perspective projection
 };
 
 // Frames the bounds {xmin, xmax, ymin, ymax, zmin, zmax} in an image of the given aspect
-// (width / height), with margin as a fraction of the frame left free on each side.
+// (width / height), with margin as a fraction of the frame left free on each side, and the
+// right-hand reserve_right fraction of the width kept clear (for a colour bar).
 Camera camera_for(View view, const std::array<double, 6>& bounds, double aspect,
-                  double margin = 0.05);
+                  double margin = 0.05, double reserve_right = 0.0);
+
+// The fraction of the width a colour bar takes (see make_colour_bar).
+constexpr double kColourBarReserve = 0.16;
 
 // The x–z plane through the centre of the bounds, normal +y (the camera looks along it).
 Plane section_plane(const std::array<double, 6>& bounds);

@@ -53,7 +53,9 @@ Rgb categorical(int i) {
   return kPalette[static_cast<size_t>(((i % n) + n) % n)];
 }
 
-int categorical_count() { return static_cast<int>(kPalette.size()); }
+int categorical_count() {
+  return static_cast<int>(kPalette.size());
+}
 
 std::pair<double, double> finite_range(std::span<const double> values) {
   double lo = std::numeric_limits<double>::infinity();

@@ -14,7 +14,9 @@ using RjGlxProc = void (*)();
 // looks inside it except the shims below, so any unique address will do.
 static char rj_no_display;
 
-__attribute__((visibility("default"))) void* glXGetCurrentDisplay() { return &rj_no_display; }
+__attribute__((visibility("default"))) void* glXGetCurrentDisplay() {
+  return &rj_no_display;
+}
 
 // GLX 1.4 with no extensions, so that neither GLEW nor VTK takes a GLX-specific path.
 __attribute__((visibility("default"))) int glXQueryVersion(void*, int* major, int* minor) {
@@ -23,7 +25,9 @@ __attribute__((visibility("default"))) int glXQueryVersion(void*, int* major, in
   return 1;
 }
 
-__attribute__((visibility("default"))) const char* glXGetClientString(void*, int) { return ""; }
+__attribute__((visibility("default"))) const char* glXGetClientString(void*, int) {
+  return "";
+}
 
 __attribute__((visibility("default"))) const char* glXQueryExtensionsString(void*, int) {
   return "";

@@ -32,7 +32,8 @@ vtkNew<vtkImageData> to_vtk(const Image& image) {
 } // namespace
 
 std::vector<uint8_t> encode_png(const Image& image) {
-  if (image.width <= 0 || image.height <= 0) throw std::runtime_error("cannot encode an empty image");
+  if (image.width <= 0 || image.height <= 0)
+    throw std::runtime_error("cannot encode an empty image");
   auto data = to_vtk(image);
   vtkNew<vtkPNGWriter> writer;
   writer->SetWriteToMemory(1);
@@ -46,7 +47,8 @@ std::vector<uint8_t> encode_png(const Image& image) {
 
 void write_png(const std::filesystem::path& path, const Image& image) {
   const std::vector<uint8_t> bytes = encode_png(image);
-  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  write_file_atomic(path,
+                    std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 Image read_png(const std::filesystem::path& path) {
@@ -71,7 +73,8 @@ Image read_png(const std::filesystem::path& path) {
   const auto* src = static_cast<const uint8_t*>(data->GetScalarPointer());
   for (int y = 0; y < image.height; ++y)
     for (int x = 0; x < image.width; ++x) {
-      const uint8_t* s = src + ((static_cast<size_t>(image.height - 1 - y) * image.width) + x) * comps;
+      const uint8_t* s =
+          src + ((static_cast<size_t>(image.height - 1 - y) * image.width) + x) * comps;
       image.set(x, y, {s[0], s[1], s[2]});
     }
   return image;

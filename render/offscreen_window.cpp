@@ -119,11 +119,21 @@ OffscreenWindow::~OffscreenWindow() {
   OSMesaDestroyContext(m.context);
 }
 
-int OffscreenWindow::width() const { return impl_->width; }
-int OffscreenWindow::height() const { return impl_->height; }
-vtkRenderer* OffscreenWindow::renderer() { return impl_->renderer; }
-vtkRenderWindow* OffscreenWindow::window() { return impl_->window; }
-void OffscreenWindow::make_current() { impl_->make_current(); }
+int OffscreenWindow::width() const {
+  return impl_->width;
+}
+int OffscreenWindow::height() const {
+  return impl_->height;
+}
+vtkRenderer* OffscreenWindow::renderer() {
+  return impl_->renderer;
+}
+vtkRenderWindow* OffscreenWindow::window() {
+  return impl_->window;
+}
+void OffscreenWindow::make_current() {
+  impl_->make_current();
+}
 
 Image OffscreenWindow::capture() {
   impl_->make_current();

@@ -10,8 +10,12 @@ namespace rj::render {
 
 namespace {
 
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+double dot(const Vec3& a, const Vec3& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+double norm(const Vec3& a) {
+  return std::sqrt(dot(a, a));
+}
 
 void check_colours(size_t n_colours, size_t n_items, const std::string& what) {
   if (n_colours != n_items && n_colours != 1)
@@ -20,7 +24,8 @@ void check_colours(size_t n_colours, size_t n_items, const std::string& what) {
 }
 
 void check_radius(double r, const std::string& what) {
-  if (!std::isfinite(r) || r < 0.0) throw std::invalid_argument(what + ": bad radius " + std::to_string(r));
+  if (!std::isfinite(r) || r < 0.0)
+    throw std::invalid_argument(what + ": bad radius " + std::to_string(r));
 }
 
 Rgb colour_of(const std::vector<Rgb>& colours, size_t i) {
@@ -77,7 +82,8 @@ void Scene::validate() const {
     for (const auto& seg : l.segments)
       for (int64_t id : seg)
         if (id < 0 || id >= static_cast<int64_t>(l.points.size()))
-          throw std::invalid_argument(what + ": point index " + std::to_string(id) + " out of range");
+          throw std::invalid_argument(what + ": point index " + std::to_string(id) +
+                                      " out of range");
   }
 }
 

@@ -49,8 +49,12 @@ template <class Pred> Blob find_blob(const Image& img, Pred pred) {
   return b;
 }
 
-bool reddish(Rgb c) { return c.r > 20 && c.g < 8 && c.b < 8; }
-bool black(Rgb c) { return c.r == 0 && c.g == 0 && c.b == 0; }
+bool reddish(Rgb c) {
+  return c.r > 20 && c.g < 8 && c.b < 8;
+}
+bool black(Rgb c) {
+  return c.r == 0 && c.g == 0 && c.b == 0;
+}
 
 Scene red_sphere(Vec3 centre, double r) {
   Scene s;
@@ -81,8 +85,10 @@ TEST(RenderSphere, RedDiscAtExpectedPixelsWithExpectedRadius) {
   // Just outside the expected rim on four sides: black; just inside: red.
   const double px = W / 2.0 + centre[0] * ppm, py = H / 2.0 - centre[1] * ppm, rp = r * ppm;
   for (auto [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
-    EXPECT_TRUE(black(img.at(static_cast<int>(px + dx * (rp + 3)), static_cast<int>(py + dy * (rp + 3)))));
-    EXPECT_TRUE(reddish(img.at(static_cast<int>(px + dx * (rp - 3)), static_cast<int>(py + dy * (rp - 3)))));
+    EXPECT_TRUE(
+        black(img.at(static_cast<int>(px + dx * (rp + 3)), static_cast<int>(py + dy * (rp + 3)))));
+    EXPECT_TRUE(reddish(
+        img.at(static_cast<int>(px + dx * (rp - 3)), static_cast<int>(py + dy * (rp - 3)))));
   }
 }
 

@@ -1,0 +1,189 @@
+// rj-render end to end: a state file written with write_vtp, the tool run as a process, the PNG
+// decoded and its pixels checked; bad input gives one error line and no image.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "io/vtk_xml.hpp"
+#include "render/colormap.hpp"
+#include "render/image.hpp"
+
+namespace fs = std::filesystem;
+using namespace rj::render;
+
+namespace {
+
+struct ToolRun {
+  int code = -1;
+  std::string err;
+};
+
+ToolRun run_tool(const std::string& args, const fs::path& dir) {
+  const fs::path err = dir / "stderr.txt";
+  const std::string cmd =
+      std::string(RJ_BIN_DIR) + "/rj-render " + args + " 2>" + err.string() + " >/dev/null";
+  const int status = std::system(cmd.c_str());
+  ToolRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.err = ss.str();
+  return r;
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+// A 10 x 5 x 6 block of particles of radius 1 mm on a 2 mm grid: the lower three layers on
+// side -1, the upper three on side +1; "height_m" is z, "u_m" a vector (x, 0, 0).
+rj::vtk::PolyData block() {
+  rj::vtk::PolyData d;
+  std::vector<double> r, side, height, u;
+  for (int k = 0; k < 6; ++k)
+    for (int j = 0; j < 5; ++j)
+      for (int i = 0; i < 10; ++i) {
+        const double x = -9e-3 + 2e-3 * i, y = -4e-3 + 2e-3 * j, z = -5e-3 + 2e-3 * k;
+        d.points.insert(d.points.end(), {x, y, z});
+        r.push_back(1e-3);
+        side.push_back(k < 3 ? -1 : 1);
+        height.push_back(z);
+        u.insert(u.end(), {x, 0.0, 0.0});
+      }
+  const auto n = static_cast<int64_t>(r.size());
+  for (int64_t i = 0; i < n; ++i) {
+    d.verts.connectivity.push_back(i);
+    d.verts.offsets.push_back(i + 1);
+  }
+  d.point_data.push_back({"radius_m", 1, r});
+  std::vector<int32_t> side_i(side.begin(), side.end());
+  d.point_data.push_back({"side", 1, side_i});
+  d.point_data.push_back({"height_m", 1, height});
+  d.point_data.push_back({"u_m", 3, u});
+  return d;
+}
+
+class RenderTool : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir = fs::temp_directory_path() / ("rj_render_tool_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    state = dir / "state.vtp";
+    rj::vtk::write_vtp(state, block());
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  fs::path dir, state;
+};
+
+int colour_distance(Rgb a, Rgb b) {
+  return std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b);
+}
+
+} // namespace
+
+TEST_F(RenderTool, FrontViewShowsLowerSideBelowUpperSide) {
+  const fs::path png = dir / "front.png";
+  const ToolRun r = run_tool(state.string() + " -o " + png.string() +
+                                 " --view front --width 400 --height 300 --no-scale-bar",
+                             dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Image img = read_png(png);
+  ASSERT_EQ(img.width, 400);
+  ASSERT_EQ(img.height, 300);
+  // The block is 20 x 12 mm (with radii) framed with 5 % margins: 20 mm fill 90 % of 400 px,
+  // so z = 0 is the middle row and the sides meet there.
+  const double ppm = 0.9 * 400 / 20e-3;
+  // Sphere centres in the front row: z = -3 mm (lower) and +3 mm (upper); look at the
+  // brightest spot of a sphere, its centre, where the lit colour equals the colour itself.
+  const int cx = 200 + static_cast<int>(std::lround(-1e-3 * ppm));
+  const int y_low = 150 + static_cast<int>(std::lround(3e-3 * ppm));
+  const int y_up = 150 - static_cast<int>(std::lround(3e-3 * ppm));
+  EXPECT_LE(colour_distance(img.at(cx, y_low), categorical(0)), 12);
+  EXPECT_LE(colour_distance(img.at(cx, y_up), categorical(1)), 12);
+  // Outside the block: background.
+  EXPECT_EQ(img.at(5, 5), (Rgb{0, 0, 0}));
+  EXPECT_EQ(img.at(200, 150 - static_cast<int>(7.5e-3 * ppm)), (Rgb{0, 0, 0}));
+}
+
+TEST_F(RenderTool, ColourByScalarArrayFollowsTheMapAndDrawsAColourBar) {
+  const fs::path png = dir / "height.png";
+  const ToolRun r = run_tool(state.string() + " -o " + png.string() +
+                                 " --view front --color height_m --width 400 --height 300",
+                             dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Image img = read_png(png);
+  // The colour bar keeps the right 16 % free: the block is centred in the left 84 %, its
+  // 20 mm filling 90 % of that width (the height would allow more).
+  const double ppm = 0.9 * 0.84 * 400 / 20e-3;
+  const Colormap map = Colormap::sequential();
+  // Bottom and top layers take the ends of the map (range is the array's: -5 mm .. +5 mm).
+  const int cx = static_cast<int>(0.42 * 400) + static_cast<int>(std::lround(-1e-3 * ppm));
+  const int y_bottom = 150 + static_cast<int>(std::lround(5e-3 * ppm));
+  const int y_top = 150 - static_cast<int>(std::lround(5e-3 * ppm));
+  EXPECT_LE(colour_distance(img.at(cx, y_bottom), map.at(0.0)), 12);
+  EXPECT_LE(colour_distance(img.at(cx, y_top), map.at(1.0)), 12);
+  // The colour bar in the right margin holds both end colours of the map.
+  int low_hits = 0, high_hits = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 340; x < img.width; ++x) {
+      low_hits += colour_distance(img.at(x, y), map.at(0.0)) <= 6;
+      high_hits += colour_distance(img.at(x, y), map.at(1.0)) <= 6;
+    }
+  EXPECT_GT(low_hits, 20);
+  EXPECT_GT(high_hits, 20);
+}
+
+TEST_F(RenderTool, TopAndSectionAndIsoViewsRender) {
+  for (const char* view : {"top", "section", "iso"}) {
+    const fs::path png = dir / (std::string(view) + ".png");
+    const ToolRun r = run_tool(state.string() + " -o " + png.string() + " --view " + view +
+                                   " --color u_m --width 200 --height 150",
+                               dir);
+    ASSERT_EQ(r.code, 0) << view << ": " << r.err;
+    const Image img = read_png(png);
+    int lit = 0;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) lit += !(img.at(x, y) == Rgb{0, 0, 0});
+    // The block covers a good part of the frame in every view.
+    EXPECT_GT(lit, img.width * img.height / 5) << view;
+  }
+}
+
+TEST_F(RenderTool, BadInputGivesOneErrorLineAndNoImage) {
+  const fs::path png = dir / "bad.png";
+  struct Case {
+    std::string args;
+    int code;
+  };
+  const Case cases[] = {
+      {(dir / "missing.vtp").string() + " -o " + png.string(), 1},
+      {state.string() + " -o " + png.string() + " --color no_such_array", 1},
+      {state.string() + " -o " + png.string() + " --view sideways", 1},
+      {state.string() + " -o " + png.string() + " --width -5", 1},
+      {state.string() + " -o " + png.string() + " --range 3,1", 1},
+      {state.string() + " -o " + png.string() + " --no-such-option", 2},
+      {state.string(), 2},
+      {state.string() + " -o " + (dir / "no_dir" / "x.png").string(), 1},
+  };
+  for (const Case& c : cases) {
+    const ToolRun r = run_tool(c.args, dir);
+    EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.err;
+    EXPECT_EQ(lines(r.err), 1) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("rj-render: error: ", 0), 0u) << r.err;
+    EXPECT_FALSE(fs::exists(png)) << c.args;
+  }
+  // No temporary left behind either.
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_TRUE(e.path().filename() == "state.vtp" || e.path().filename() == "stderr.txt")
+        << e.path();
+}
