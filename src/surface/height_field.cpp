@@ -1,0 +1,47 @@
+#include "surface/height_field.hpp"
+
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace rj {
+
+size_t HeightField::valid_nodes() const {
+  size_t n = 0;
+  for (double v : z) n += std::isfinite(v) ? 1 : 0;
+  return n;
+}
+
+HeightField resample_height_field(const SurfaceLocator& surface, double spacing) {
+  if (!(spacing > 0) || !std::isfinite(spacing))
+    throw std::invalid_argument("--sampling must be a positive length");
+  const Bounds b = surface.mesh().bounds();
+  const Eigen::Vector3d ext = b.extent();
+  HeightField hf;
+  hf.spacing = spacing;
+  // An extent that is a whole number of intervals keeps its last node even when read from a
+  // single-precision file (STL, glTF, and assimp itself store floats: 6e-8 relative).
+  const double slack = 1 + 1e-6;
+  hf.nx = static_cast<size_t>(std::floor(ext.x() / spacing * slack)) + 1;
+  hf.ny = static_cast<size_t>(std::floor(ext.y() / spacing * slack)) + 1;
+  if (hf.nx < 2 || hf.ny < 2) {
+    std::ostringstream msg;
+    msg << "--sampling " << spacing * 1e3 << " mm is coarser than the surface (" << ext.x() * 1e3
+        << " mm x " << ext.y() * 1e3 << " mm)";
+    throw std::invalid_argument(msg.str());
+  }
+  hf.x0 = b.min.x() + 0.5 * (ext.x() - spacing * static_cast<double>(hf.nx - 1));
+  hf.y0 = b.min.y() + 0.5 * (ext.y() - spacing * static_cast<double>(hf.ny - 1));
+  hf.z.assign(hf.nx * hf.ny, std::numeric_limits<double>::quiet_NaN());
+  const auto rows = static_cast<long>(hf.ny);
+#pragma omp parallel for schedule(static)
+  for (long j = 0; j < rows; ++j) {
+    const auto jj = static_cast<size_t>(j);
+    for (size_t i = 0; i < hf.nx; ++i) {
+      if (auto z = surface.height(hf.x(i), hf.y(jj))) hf.z[jj * hf.nx + i] = *z;
+    }
+  }
+  return hf;
+}
+
+} // namespace rj

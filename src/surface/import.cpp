@@ -1,0 +1,152 @@
+#include "surface/import.hpp"
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <cmath>
+#include <stdexcept>
+#include <system_error>
+
+#include "io/vtk_xml.hpp"
+#include "surface/triangulate.hpp"
+
+namespace rj {
+namespace {
+
+std::string lower_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+void check_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw std::runtime_error(path.string() + ": no such file");
+  if (std::filesystem::is_directory(path, ec))
+    throw std::runtime_error(path.string() + ": is a directory, expected a mesh file");
+  if (std::filesystem::file_size(path, ec) == 0 && !ec)
+    throw std::runtime_error(path.string() + ": empty file");
+}
+
+void check_finite(const TriangleMesh& mesh, const std::filesystem::path& path) {
+  size_t bad = 0;
+  for (const auto& p : mesh.vertices) bad += p.allFinite() ? 0 : 1;
+  if (bad)
+    throw std::runtime_error(path.string() + ": " + std::to_string(bad) + " of " +
+                             std::to_string(mesh.vertices.size()) +
+                             " vertices have NaN or infinite coordinates");
+}
+
+struct SceneMerger {
+  TriangleMesh mesh;
+  std::vector<Eigen::Vector3d> loose_points; // vertices of meshes without triangles
+  size_t meshes = 0;
+
+  void visit(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent) {
+    const aiMatrix4x4 world = parent * node.mTransformation;
+    for (unsigned k = 0; k < node.mNumMeshes; ++k) {
+      const aiMesh& m = *scene.mMeshes[node.mMeshes[k]];
+      ++meshes;
+      const auto base = static_cast<uint32_t>(mesh.vertices.size());
+      size_t triangles = 0;
+      for (unsigned f = 0; f < m.mNumFaces; ++f) {
+        const aiFace& face = m.mFaces[f];
+        // Points and lines carry no surface; polygons were split by aiProcess_Triangulate.
+        if (face.mNumIndices != 3) continue;
+        mesh.triangles.push_back(
+            {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
+        ++triangles;
+      }
+      for (unsigned v = 0; v < m.mNumVertices; ++v) {
+        const aiVector3D p = world * m.mVertices[v];
+        const Eigen::Vector3d q(p.x, p.y, p.z);
+        if (triangles)
+          mesh.vertices.push_back(q);
+        else
+          loose_points.push_back(q);
+      }
+    }
+    for (unsigned c = 0; c < node.mNumChildren; ++c) visit(scene, *node.mChildren[c], world);
+  }
+};
+
+TriangleMesh polydata_to_mesh(const vtk::PolyData& data) {
+  TriangleMesh mesh;
+  mesh.vertices.reserve(data.point_count());
+  for (size_t i = 0; i < data.point_count(); ++i)
+    mesh.vertices.emplace_back(data.points[3 * i], data.points[3 * i + 1], data.points[3 * i + 2]);
+  const auto& polys = data.polys;
+  int64_t begin = 0;
+  const auto n = static_cast<int64_t>(data.point_count());
+  for (int64_t end : polys.offsets) {
+    if (end < begin || end > static_cast<int64_t>(polys.connectivity.size()))
+      throw std::runtime_error("polygon offsets out of order");
+    for (int64_t k = begin; k < end; ++k)
+      if (polys.connectivity[k] < 0 || polys.connectivity[k] >= n)
+        throw std::runtime_error("polygon refers to a point that does not exist");
+    // Fan triangulation: rj-import writes triangles; other writers' polygons are convex facets.
+    for (int64_t k = begin + 1; k + 1 < end; ++k)
+      mesh.triangles.push_back({static_cast<uint32_t>(polys.connectivity[begin]),
+                                static_cast<uint32_t>(polys.connectivity[k]),
+                                static_cast<uint32_t>(polys.connectivity[k + 1])});
+    begin = end;
+  }
+  return mesh;
+}
+
+} // namespace
+
+ImportedMesh import_mesh(const std::filesystem::path& path) {
+  check_file(path);
+  ImportedMesh out;
+  std::vector<Eigen::Vector3d> loose_points;
+  if (lower_extension(path) == ".vtp") {
+    out.format = "vtp";
+    vtk::PolyData data = vtk::read_vtp(path);
+    out.mesh = polydata_to_mesh(data);
+    out.meshes = 1;
+    if (out.mesh.triangles.empty()) {
+      loose_points = std::move(out.mesh.vertices);
+      out.mesh.vertices.clear();
+    }
+  } else {
+    Assimp::Importer importer;
+    // Joining identical vertices is done below, across meshes and ignoring per-corner normals.
+    const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate);
+    if (!scene || !scene->mRootNode) {
+      std::string why = importer.GetErrorString();
+      if (why.empty()) why = "unknown error";
+      throw std::runtime_error(path.string() + ": cannot read as a mesh (" + why + ")");
+    }
+    out.format = lower_extension(path).substr(1);
+    SceneMerger merger;
+    merger.visit(*scene, *scene->mRootNode, aiMatrix4x4());
+    out.mesh = std::move(merger.mesh);
+    out.meshes = merger.meshes;
+    loose_points = std::move(merger.loose_points);
+  }
+  check_finite(out.mesh, path);
+  if (out.mesh.triangles.empty()) {
+    TriangleMesh cloud;
+    cloud.vertices = std::move(loose_points);
+    check_finite(cloud, path);
+    if (cloud.vertices.empty())
+      throw std::runtime_error(path.string() + ": contains no triangles and no points");
+    weld_identical_vertices(cloud);
+    out.point_cloud_points = cloud.vertices.size();
+    try {
+      out.mesh = triangulate_point_cloud(cloud.vertices);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(path.string() + ": " + e.what());
+    }
+  }
+  weld_identical_vertices(out.mesh);
+  return out;
+}
+
+TriangleMesh load_surface(const std::filesystem::path& path) {
+  return import_mesh(path).mesh;
+}
+
+} // namespace rj

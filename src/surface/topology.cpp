@@ -1,0 +1,96 @@
+#include "surface/topology.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <unordered_set>
+
+namespace rj {
+namespace {
+
+struct DisjointSets {
+  std::vector<uint32_t> parent;
+  explicit DisjointSets(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  uint32_t find(uint32_t v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  }
+  void join(uint32_t a, uint32_t b) { parent[find(a)] = find(b); }
+};
+
+uint64_t edge_key(uint32_t a, uint32_t b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<uint64_t>(a) << 32) | b;
+}
+
+struct TripleHash {
+  size_t operator()(const std::array<uint32_t, 3>& t) const {
+    uint64_t h = t[0];
+    h = h * 0x9e3779b97f4a7c15ull ^ t[1];
+    h = h * 0x9e3779b97f4a7c15ull ^ t[2];
+    return static_cast<size_t>(h ^ (h >> 29));
+  }
+};
+
+} // namespace
+
+MeshDefects repair_mesh(TriangleMesh& mesh) {
+  MeshDefects d;
+  const double diag2 = mesh.bounds().extent().squaredNorm();
+  const double min_area = 1e-14 * diag2;
+  std::unordered_set<std::array<uint32_t, 3>, TripleHash> seen;
+  seen.reserve(mesh.triangles.size());
+  std::vector<std::array<uint32_t, 3>> kept;
+  kept.reserve(mesh.triangles.size());
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] || mesh.area(t) <= min_area) {
+      ++d.degenerate_removed;
+      continue;
+    }
+    std::array<uint32_t, 3> sorted = tri;
+    std::sort(sorted.begin(), sorted.end());
+    if (!seen.insert(sorted).second) {
+      ++d.duplicate_removed;
+      continue;
+    }
+    kept.push_back(tri);
+  }
+  mesh.triangles = std::move(kept);
+  remove_unused_vertices(mesh);
+
+  std::vector<uint64_t> edges;
+  edges.reserve(mesh.triangles.size() * 3);
+  DisjointSets pieces(mesh.vertices.size());
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) edges.push_back(edge_key(t[k], t[(k + 1) % 3]));
+    pieces.join(t[0], t[1]);
+    pieces.join(t[1], t[2]);
+  }
+  std::sort(edges.begin(), edges.end());
+  DisjointSets loops(mesh.vertices.size());
+  std::vector<char> on_boundary(mesh.vertices.size(), 0);
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    const size_t uses = j - i;
+    if (uses == 1) {
+      ++d.boundary_edges;
+      const auto a = static_cast<uint32_t>(edges[i] >> 32),
+                 b = static_cast<uint32_t>(edges[i] & 0xffffffffu);
+      loops.join(a, b);
+      on_boundary[a] = on_boundary[b] = 1;
+    } else if (uses > 2) {
+      ++d.non_manifold_edges;
+    }
+    i = j;
+  }
+  size_t loop_count = 0;
+  for (uint32_t v = 0; v < mesh.vertices.size(); ++v) {
+    if (on_boundary[v] && loops.find(v) == v) ++loop_count;
+    if (pieces.find(v) == v) ++d.pieces;
+  }
+  d.holes = loop_count > d.pieces ? loop_count - d.pieces : 0;
+  return d;
+}
+
+} // namespace rj
