@@ -159,6 +159,52 @@ TEST_F(RenderTool, TopAndSectionAndIsoViewsRender) {
   }
 }
 
+TEST_F(RenderTool, RunDirectoryBecomesAPngSequenceWithOneCameraAndOneColourRange) {
+  // Frame 0: at rest. Frame 1: the upper side moved 2 mm along x (u_m = 2 mm there).
+  const fs::path run = dir / "run";
+  fs::create_directories(run);
+  rj::vtk::PolyData f0 = block(), f1 = block();
+  std::vector<double> u0(f0.points.size(), 0.0), u1(f1.points.size(), 0.0);
+  const auto& side = f1.point_array("side").as<int32_t>();
+  for (size_t i = 0; i < side.size(); ++i)
+    if (side[i] > 0) {
+      f1.points[3 * i] += 2e-3;
+      u1[3 * i] = 2e-3;
+    }
+  for (auto* f : {&f0, &f1})
+    std::erase_if(f->point_data, [](const auto& a) { return a.name == "u_m"; });
+  f0.point_data.push_back({"u_m", 3, u0});
+  f1.point_data.push_back({"u_m", 3, u1});
+  rj::vtk::write_vtp(run / "state_0000.vtp", f0);
+  rj::vtk::write_vtp(run / "state_0001.vtp", f1);
+  rj::vtk::write_pvd(run / "run.pvd", {{0.0, "state_0000.vtp"}, {1.0, "state_0001.vtp"}});
+
+  const fs::path out = dir / "frames";
+  const ToolRun r = run_tool(run.string() + " -o " + out.string() +
+                                 " --view front --color u_m --width 300 --height 200",
+                             dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Image a = read_png(out / "state_0000.png");
+  const Image b = read_png(out / "state_0001.png");
+  ASSERT_EQ(a.width, 300);
+  ASSERT_EQ(b.height, 200);
+  // Same camera and colour range: the lower side, which did not move, is pixel for pixel the
+  // same in both frames (the lower 40 % of the rows, colour bar and scale bar included).
+  for (int y = 120; y < 200; ++y)
+    for (int x = 0; x < 300; ++x) ASSERT_EQ(a.at(x, y), b.at(x, y)) << x << "," << y;
+  // The range spans both frames: at rest everything has the low colour, the moved side the
+  // high one (checked away from the colour bar, which holds both).
+  const Colormap map = Colormap::sequential();
+  int high_a = 0, high_b = 0;
+  for (int y = 0; y < 100; ++y)
+    for (int x = 0; x < 240; ++x) {
+      high_a += colour_distance(a.at(x, y), map.at(1.0)) <= 12;
+      high_b += colour_distance(b.at(x, y), map.at(1.0)) <= 12;
+    }
+  EXPECT_EQ(high_a, 0);
+  EXPECT_GT(high_b, 500);
+}
+
 TEST_F(RenderTool, BadInputGivesOneErrorLineAndNoImage) {
   const fs::path png = dir / "bad.png";
   struct Case {

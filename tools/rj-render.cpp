@@ -1,6 +1,10 @@
 // rj-render: an off-screen PNG image of a state file (particles as spheres), no display needed.
-#include <iostream>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 #include "common/cli.hpp"
 #include "io/vtk_xml.hpp"
@@ -12,6 +16,7 @@
 namespace {
 
 constexpr const char* kTool = "rj-render";
+namespace fs = std::filesystem;
 
 rj::render::Rgb parse_colour(const std::string& text) {
   if (text == "black") return {0, 0, 0};
@@ -40,18 +45,106 @@ std::pair<double, double> parse_range(const std::string& text) {
   throw std::invalid_argument("--range: '" + text + "' is not MIN,MAX with MIN < MAX");
 }
 
+struct Settings {
+  rj::render::View view = rj::render::View::iso;
+  int width = 1600, height = 1000;
+  rj::render::ParticleColouring colouring;
+  rj::render::Rgb background;
+  bool scale_bar = true;
+};
+
+rj::render::Scene load(const fs::path& path, const Settings& settings) {
+  const rj::vtk::PolyData state = rj::vtk::read_vtp(path);
+  try {
+    rj::render::Scene scene = rj::render::particle_scene(state, settings.colouring);
+    scene.background = settings.background;
+    scene.scale_bar = settings.scale_bar;
+    return scene;
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(path.string() + ": " + e.what());
+  }
+}
+
+// Frames the given bounds, not the scene's own, so that every frame of a sequence is seen from
+// the same camera and particles can be followed from image to image.
+rj::render::Image draw(rj::render::SceneRenderer& renderer, rj::render::Scene scene,
+                       const std::array<double, 6>& bounds, const Settings& settings) {
+  const rj::render::Camera camera = rj::render::camera_for(
+      settings.view, bounds, static_cast<double>(settings.width) / settings.height, 0.05,
+      scene.colour_bar ? rj::render::kColourBarReserve : 0.0);
+  if (settings.view == rj::render::View::section) {
+    scene = rj::render::section(scene, rj::render::section_plane(bounds));
+    if (scene.spheres.empty() && scene.discs.empty())
+      throw std::runtime_error("the section plane through the middle of the box cuts no particle");
+  }
+  return renderer.render(scene, camera);
+}
+
+// The .pvd of a run: the file itself, or the only .pvd in a run directory.
+fs::path find_collection(const fs::path& input) {
+  if (!fs::is_directory(input)) return input;
+  std::vector<fs::path> found;
+  for (const auto& e : fs::directory_iterator(input))
+    if (e.is_regular_file() && e.path().extension() == ".pvd") found.push_back(e.path());
+  if (found.size() != 1)
+    throw std::runtime_error(input.string() +
+                             ": expected one .pvd collection in the run directory, found " +
+                             std::to_string(found.size()));
+  return found[0];
+}
+
+int render_sequence(const fs::path& input, const fs::path& out_dir, Settings settings) {
+  const fs::path pvd = find_collection(input);
+  const std::vector<rj::vtk::CollectionEntry> entries = rj::vtk::read_pvd(pvd);
+  if (entries.empty()) throw std::runtime_error(pvd.string() + ": the collection has no frames");
+  if (fs::exists(out_dir) && !fs::is_directory(out_dir))
+    throw std::runtime_error("-o " + out_dir.string() +
+                             ": for a sequence this must be a directory");
+
+  // First pass: one frame box and one colour range for the whole run, so that colours and
+  // positions mean the same in every image.
+  std::vector<fs::path> files;
+  std::array<double, 6> bounds{HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (const auto& e : entries) {
+    files.push_back(pvd.parent_path() / e.file);
+    const rj::render::Scene scene = load(files.back(), settings);
+    const auto b = scene.bounds();
+    for (int a = 0; a < 3; ++a) {
+      bounds[2 * a] = std::min(bounds[2 * a], b[2 * a]);
+      bounds[2 * a + 1] = std::max(bounds[2 * a + 1], b[2 * a + 1]);
+    }
+    if (scene.colour_bar) {
+      lo = std::min(lo, scene.colour_bar->min);
+      hi = std::max(hi, scene.colour_bar->max);
+    }
+  }
+  if (!settings.colouring.range && hi > lo) settings.colouring.range = std::make_pair(lo, hi);
+
+  fs::create_directories(out_dir);
+  rj::render::SceneRenderer renderer(settings.width, settings.height);
+  for (const fs::path& file : files) {
+    const rj::render::Image image = draw(renderer, load(file, settings), bounds, settings);
+    rj::render::write_png(out_dir / (file.stem().string() + ".png"), image);
+  }
+  rj::cli::info(kTool, std::to_string(files.size()) + " frames written to " + out_dir.string());
+  return 0;
+}
+
 int body(int argc, char** argv) {
   namespace po = rj::cli::po;
   po::options_description options("Options");
   options.add_options()("state", po::value<std::string>()->required(),
-                        "state file (VTK XML PolyData, particles as points with radius_m)")(
-      "output,o", po::value<std::string>()->required(), "PNG image to write")(
+                        "state file (VTK XML PolyData, particles as points with radius_m), or a "
+                        "run's .pvd collection or run directory for a PNG sequence")(
+      "output,o", po::value<std::string>()->required(),
+      "PNG image to write; for a sequence, the directory for one PNG per frame")(
       "view", po::value<std::string>()->default_value("iso"), "iso, top, front or section")(
       "color", po::value<std::string>()->default_value("side"),
       "'side' (point array side: below/above the joint) or any numeric point array name; "
       "vector arrays by magnitude")("range", po::value<std::string>(),
                                     "MIN,MAX of the colour map, in the array's units "
-                                    "(default: the array's range)")(
+                                    "(default: the array's range over all frames)")(
       "width", po::value<int>()->default_value(1600), "image width, pixels")(
       "height", po::value<int>()->default_value(1000),
       "image height, pixels")("background", po::value<std::string>()->default_value("black"),
@@ -60,46 +153,37 @@ int body(int argc, char** argv) {
   positional.add("state", 1);
   po::variables_map vm;
   if (!rj::cli::parse(argc, argv, kTool,
-                      "rj-render STATE.vtp -o IMAGE.png [--view iso|top|front|section] "
-                      "[--color side|ARRAY] [--width 1600 --height 1000]",
+                      "rj-render STATE.vtp -o IMAGE.png | RUN.pvd|RUN_DIR -o PNG_DIR "
+                      "[--view iso|top|front|section] [--color side|ARRAY] "
+                      "[--width 1600 --height 1000]",
                       options, &positional, vm))
     return 0;
 
   // Check every option before the (slow) read, so a typo costs nothing.
-  const rj::render::View view = rj::render::parse_view(vm["view"].as<std::string>());
-  const int width = vm["width"].as<int>(), height = vm["height"].as<int>();
-  if (width < 16 || height < 16 || width > 16384 || height > 16384)
-    throw std::invalid_argument("--width/--height: " + std::to_string(width) + "x" +
-                                std::to_string(height) + " is outside 16..16384 pixels");
-  rj::render::ParticleColouring colouring;
-  colouring.by = vm["color"].as<std::string>();
-  if (vm.count("range")) colouring.range = parse_range(vm["range"].as<std::string>());
-  const rj::render::Rgb background = parse_colour(vm["background"].as<std::string>());
-  const std::string output = vm["output"].as<std::string>();
+  Settings settings;
+  settings.view = rj::render::parse_view(vm["view"].as<std::string>());
+  settings.width = vm["width"].as<int>();
+  settings.height = vm["height"].as<int>();
+  if (settings.width < 16 || settings.height < 16 || settings.width > 16384 ||
+      settings.height > 16384)
+    throw std::invalid_argument("--width/--height: " + std::to_string(settings.width) + "x" +
+                                std::to_string(settings.height) + " is outside 16..16384 pixels");
+  settings.colouring.by = vm["color"].as<std::string>();
+  if (vm.count("range")) settings.colouring.range = parse_range(vm["range"].as<std::string>());
+  settings.background = parse_colour(vm["background"].as<std::string>());
+  settings.scale_bar = !vm.count("no-scale-bar");
+  const fs::path output = vm["output"].as<std::string>();
   if (output.empty()) throw std::invalid_argument("--output: empty file name");
 
-  const std::string state_path = vm["state"].as<std::string>();
-  const rj::vtk::PolyData state = rj::vtk::read_vtp(state_path);
-  rj::render::Scene scene;
-  try {
-    scene = rj::render::particle_scene(state, colouring);
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(state_path + ": " + e.what());
-  }
-  scene.background = background;
-  scene.scale_bar = !vm.count("no-scale-bar");
-
+  const fs::path input = vm["state"].as<std::string>();
+  if (fs::is_directory(input) || input.extension() == ".pvd")
+    return render_sequence(input, output, settings);
+  if (fs::is_directory(output))
+    throw std::runtime_error("-o " + output.string() + " is a directory; give the PNG file name");
+  rj::render::Scene scene = load(input, settings);
   const auto bounds = scene.bounds();
-  const rj::render::Camera camera =
-      rj::render::camera_for(view, bounds, static_cast<double>(width) / height, 0.05,
-                             scene.colour_bar ? rj::render::kColourBarReserve : 0.0);
-  if (view == rj::render::View::section)
-    scene = rj::render::section(scene, rj::render::section_plane(bounds));
-  if (scene.spheres.empty() && scene.meshes.empty() && scene.discs.empty() && scene.lines.empty())
-    throw std::runtime_error("the section plane cuts no particle");
-
-  const rj::render::Image image = rj::render::render_scene(scene, camera, width, height);
-  rj::render::write_png(output, image);
+  rj::render::SceneRenderer renderer(settings.width, settings.height);
+  rj::render::write_png(output, draw(renderer, std::move(scene), bounds, settings));
   return 0;
 }
 
