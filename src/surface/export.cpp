@@ -198,9 +198,14 @@ void write_vtp_surface(const TriangleMesh& m, const std::filesystem::path& path)
 // leaves no partial file.
 void write_with_assimp(const TriangleMesh& m, const std::filesystem::path& path, const char* id) {
   aiScene scene;
-  scene.mRootNode = new aiNode("joint");
-  scene.mRootNode->mMeshes = new unsigned[1]{0};
-  scene.mRootNode->mNumMeshes = 1;
+  // The mesh hangs from a child of the root: assimp's 3MF exporter only writes the root's
+  // children as objects.
+  scene.mRootNode = new aiNode("scene");
+  auto* node = new aiNode("joint");
+  node->mParent = scene.mRootNode;
+  node->mMeshes = new unsigned[1]{0};
+  node->mNumMeshes = 1;
+  scene.mRootNode->addChildren(1, &node);
   scene.mMaterials = new aiMaterial* [1] { new aiMaterial() };
   scene.mNumMaterials = 1;
   auto* mesh = new aiMesh();

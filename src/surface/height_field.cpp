@@ -1,5 +1,6 @@
 #include "surface/height_field.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -38,7 +39,10 @@ HeightField resample_height_field(const SurfaceLocator& surface, double spacing)
   for (long j = 0; j < rows; ++j) {
     const auto jj = static_cast<size_t>(j);
     for (size_t i = 0; i < hf.nx; ++i) {
-      if (auto z = surface.height(hf.x(i), hf.y(jj))) hf.z[jj * hf.nx + i] = *z;
+      // The slack above can put the outer nodes a millionth of a spacing outside the surface.
+      const double x = std::clamp(hf.x(i), b.min.x(), b.max.x());
+      const double y = std::clamp(hf.y(jj), b.min.y(), b.max.y());
+      if (auto z = surface.height(x, y)) hf.z[jj * hf.nx + i] = *z;
     }
   }
   return hf;
