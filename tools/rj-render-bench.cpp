@@ -65,7 +65,8 @@ int body(int argc, char** argv) {
       "width", po::value<int>()->default_value(800), "image width, pixels")(
       "height", po::value<int>()->default_value(600), "image height, pixels")(
       "frames", po::value<int>()->default_value(7), "steady frames to time after the first")(
-      "seed", po::value<unsigned>()->default_value(1), "random seed of the particle layout");
+      "seed", po::value<unsigned>()->default_value(1),
+      "random seed of the particle layout")("bare", "spheres only: no colour bar and no scale bar");
   po::variables_map vm;
   if (!rj::cli::parse(argc, argv, kTool,
                       "rj-render-bench [--spheres 100000] [--width 800 --height 600] [--frames 7]",
@@ -78,7 +79,11 @@ int body(int argc, char** argv) {
   if (frames < 1) throw std::invalid_argument("--frames must be at least 1");
 
   auto t0 = Clock::now();
-  const rj::render::Scene scene = specimen(n, vm["seed"].as<unsigned>());
+  rj::render::Scene scene = specimen(n, vm["seed"].as<unsigned>());
+  if (vm.count("bare")) {
+    scene.colour_bar.reset();
+    scene.scale_bar = false;
+  }
   const double build_s = seconds_since(t0);
 
   const double aspect = static_cast<double>(width) / height;
