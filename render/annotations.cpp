@@ -1,5 +1,6 @@
 #include "render/annotations.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -68,7 +69,13 @@ int font_size(int image_height) {
 
 } // namespace
 
-vtkSmartPointer<vtkProp> make_colour_bar(const ColourBar& bar, Rgb text, int image_height) {
+double legend_height_fraction(size_t n, int image_height) {
+  return n == 0 ? 0.0
+                : (1.6 * static_cast<double>(n) + 0.5) * font_size(image_height) / image_height;
+}
+
+vtkSmartPointer<vtkProp> make_colour_bar(const ColourBar& bar, Rgb text, int image_height,
+                                         double top_fraction) {
   constexpr int n = 256;
   vtkNew<vtkLookupTable> lut;
   lut->SetNumberOfTableValues(n);
@@ -89,7 +96,7 @@ vtkSmartPointer<vtkProp> make_colour_bar(const ColourBar& bar, Rgb text, int ima
   actor->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
   actor->GetPositionCoordinate()->SetValue(0.86, 0.08);
   actor->SetWidth(0.12);
-  actor->SetHeight(0.8);
+  actor->SetHeight(std::max(0.1, top_fraction - 0.12));
   actor->SetBarRatio(0.3);
   actor->SetVerticalTitleSeparation(font_size(image_height) / 2);
   // Without this VTK scales the text with the bar and ignores the font sizes set below.
@@ -97,6 +104,50 @@ vtkSmartPointer<vtkProp> make_colour_bar(const ColourBar& bar, Rgb text, int ima
   style(actor->GetTitleTextProperty(), text, font_size(image_height));
   style(actor->GetLabelTextProperty(), text, font_size(image_height) * 4 / 5);
   return actor;
+}
+
+namespace {
+
+vtkSmartPointer<vtkActor2D> rectangle(double x0, double y0, double x1, double y1, Rgb colour) {
+  vtkNew<vtkPoints> pts;
+  pts->InsertNextPoint(x0, y0, 0);
+  pts->InsertNextPoint(x1, y0, 0);
+  pts->InsertNextPoint(x1, y1, 0);
+  pts->InsertNextPoint(x0, y1, 0);
+  vtkNew<vtkCellArray> polys;
+  const vtkIdType quad[4] = {0, 1, 2, 3};
+  polys->InsertNextCell(4, quad);
+  vtkNew<vtkPolyData> shape;
+  shape->SetPoints(pts);
+  shape->SetPolys(polys);
+  vtkNew<vtkPolyDataMapper2D> mapper;
+  mapper->SetInputData(shape);
+  auto actor = vtkSmartPointer<vtkActor2D>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(colour.r / 255.0, colour.g / 255.0, colour.b / 255.0);
+  return actor;
+}
+
+} // namespace
+
+vtkSmartPointer<vtkProp> make_legend(const std::vector<LegendEntry>& entries, Rgb text,
+                                     int image_width, int image_height, double top_fraction) {
+  const int size = font_size(image_height);
+  const double x0 = 0.86 * image_width;
+  const double step = 1.6 * size;
+  auto group = vtkSmartPointer<vtkPropAssembly>::New();
+  double y = top_fraction * image_height - size;
+  for (const LegendEntry& e : entries) {
+    group->AddPart(rectangle(x0, y, x0 + size, y + size, e.colour));
+    vtkNew<vtkTextActor> label;
+    label->SetInput(e.label.c_str());
+    style(label->GetTextProperty(), text, size * 4 / 5);
+    label->GetTextProperty()->SetVerticalJustificationToCentered();
+    label->SetDisplayPosition(static_cast<int>(x0 + 1.5 * size), static_cast<int>(y + size / 2.0));
+    group->AddPart(label);
+    y -= step;
+  }
+  return group;
 }
 
 vtkSmartPointer<vtkProp> make_scale_bar(double pixels_per_metre, int image_width, int image_height,
@@ -107,22 +158,7 @@ vtkSmartPointer<vtkProp> make_scale_bar(double pixels_per_metre, int image_width
   const double y0 = 0.05 * image_height;
   const double h = std::max(3.0, image_height / 150.0);
 
-  vtkNew<vtkPoints> pts;
-  pts->InsertNextPoint(x0, y0, 0);
-  pts->InsertNextPoint(x0 + px, y0, 0);
-  pts->InsertNextPoint(x0 + px, y0 + h, 0);
-  pts->InsertNextPoint(x0, y0 + h, 0);
-  vtkNew<vtkCellArray> polys;
-  const vtkIdType quad[4] = {0, 1, 2, 3};
-  polys->InsertNextCell(4, quad);
-  vtkNew<vtkPolyData> bar;
-  bar->SetPoints(pts);
-  bar->SetPolys(polys);
-  vtkNew<vtkPolyDataMapper2D> mapper;
-  mapper->SetInputData(bar);
-  vtkNew<vtkActor2D> bar_actor;
-  bar_actor->SetMapper(mapper);
-  bar_actor->GetProperty()->SetColor(colour.r / 255.0, colour.g / 255.0, colour.b / 255.0);
+  vtkSmartPointer<vtkActor2D> bar_actor = rectangle(x0, y0, x0 + px, y0 + h, colour);
 
   vtkNew<vtkTextActor> label;
   label->SetInput(format_length(length).c_str());

@@ -120,6 +120,7 @@ Scene section(const Scene& scene, const Plane& plane) {
   Scene out;
   out.background = scene.background;
   out.colour_bar = scene.colour_bar;
+  out.legend = scene.legend;
   out.scale_bar = scene.scale_bar;
   out.meshes = scene.meshes;
   out.lines = scene.lines;

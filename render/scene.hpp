@@ -62,6 +62,12 @@ struct ColourBar {
   double min = 0.0, max = 1.0;
 };
 
+// A key for categorical colours (joint side, crack mode, contact state).
+struct LegendEntry {
+  std::string label;
+  Rgb colour;
+};
+
 struct Plane {
   Vec3 origin{0, 0, 0};
   Vec3 normal{0, 1, 0};
@@ -74,6 +80,8 @@ struct Scene {
   std::vector<Mesh> meshes;
   std::vector<Lines> lines;
   std::optional<ColourBar> colour_bar;
+  // Drawn in the right-hand strip like the colour bar (below it when both are present).
+  std::vector<LegendEntry> legend;
   // A bar of round length in the lower left corner; only meaningful for parallel projection.
   bool scale_bar = false;
   // Meshes and lines keep only the half space the plane's normal points into.

@@ -33,6 +33,7 @@ struct SceneRenderer::Props {
   bool scale_bar = false;
   bool has_colour_bar = false;
   ColourBar colour_bar;
+  std::vector<LegendEntry> legend;
 };
 
 namespace {
@@ -237,6 +238,7 @@ void SceneRenderer::set_scene(const Scene& scene) {
     if (!l.segments.empty()) next->geometry.push_back(line_actor(l, scene.clip));
   next->background = scene.background;
   next->scale_bar = scene.scale_bar;
+  next->legend = scene.legend;
   if (scene.colour_bar) {
     next->has_colour_bar = true;
     next->colour_bar = *scene.colour_bar;
@@ -254,7 +256,15 @@ Image SceneRenderer::render(const Camera& camera) {
   const Rgb bg = props_->background;
   ren->SetBackground(bg.r / 255.0, bg.g / 255.0, bg.b / 255.0);
   const Rgb text = text_colour_on(bg);
-  if (props_->has_colour_bar) ren->AddViewProp(make_colour_bar(props_->colour_bar, text, height()));
+  // The legend sits at the top of the right-hand strip, the colour bar below it.
+  constexpr double strip_top = 0.95;
+  double bar_top = strip_top;
+  if (!props_->legend.empty()) {
+    ren->AddViewProp(make_legend(props_->legend, text, width(), height(), strip_top));
+    bar_top -= legend_height_fraction(props_->legend.size(), height());
+  }
+  if (props_->has_colour_bar)
+    ren->AddViewProp(make_colour_bar(props_->colour_bar, text, height(), bar_top));
   if (props_->scale_bar && camera.parallel)
     ren->AddViewProp(make_scale_bar(pixels_per_metre(camera, height()), width(), height(), text));
 
@@ -281,6 +291,10 @@ Image SceneRenderer::render(const Camera& camera) {
   near = std::max(near - pad, far * 1e-4);
   cam->SetClippingRange(near, far);
   return window_.capture();
+}
+
+double right_strip_reserve(const Scene& scene) {
+  return scene.colour_bar || !scene.legend.empty() ? kColourBarReserve : 0.0;
 }
 
 Image render_scene(const Scene& scene, const Camera& camera, int width, int height) {

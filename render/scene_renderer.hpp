@@ -41,6 +41,10 @@ private:
   std::array<double, 6> bounds_{};
 };
 
+// The fraction of the image width to keep free of the model for the colour bar and legend
+// (pass it to camera_for): kColourBarReserve when the scene has either, else 0.
+double right_strip_reserve(const Scene& scene);
+
 // One image in a window made for it.
 Image render_scene(const Scene& scene, const Camera& camera, int width, int height);
 

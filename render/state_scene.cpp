@@ -68,6 +68,11 @@ Scene particle_scene(const vtk::PolyData& state, const ParticleColouring& colour
   if (colouring.by == "side") {
     const std::vector<double> side = scalar_values(point_array_sized(state, "side"));
     spheres.colours.resize(n);
+    bool below = false, above = false, neither = false;
+    for (double v : side) (v < 0 ? below : v > 0 ? above : neither) = true;
+    if (below) scene.legend.push_back({"below joint", categorical(0)});
+    if (above) scene.legend.push_back({"above joint", categorical(1)});
+    if (neither) scene.legend.push_back({"no side", Colormap::nan_colour()});
     for (size_t i = 0; i < n; ++i)
       spheres.colours[i] = side[i] < 0   ? categorical(0)
                            : side[i] > 0 ? categorical(1)

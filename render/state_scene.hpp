@@ -23,8 +23,9 @@ struct ParticleColouring {
 std::vector<double> scalar_values(const vtk::DataArray& array);
 
 // Spheres for every point, coloured as asked, with a colour bar titled by the array for scalar
-// colourings. Throws std::runtime_error naming the array when radius_m or the colouring array
-// is missing or has the wrong size, and for non-positive or non-finite radii.
+// colourings and a legend of the sides present for "side". Throws std::runtime_error naming the
+// array when radius_m or the colouring array is missing or has the wrong size, and for non-positive
+// or non-finite radii.
 Scene particle_scene(const vtk::PolyData& state, const ParticleColouring& colouring);
 
 } // namespace rj::render

@@ -100,19 +100,31 @@ TEST_F(RenderTool, FrontViewShowsLowerSideBelowUpperSide) {
   const Image img = read_png(png);
   ASSERT_EQ(img.width, 400);
   ASSERT_EQ(img.height, 300);
-  // The block is 20 x 12 mm (with radii) framed with 5 % margins: 20 mm fill 90 % of 400 px,
-  // so z = 0 is the middle row and the sides meet there.
-  const double ppm = 0.9 * 400 / 20e-3;
+  // The block is 20 x 12 mm (with radii) framed with 5 % margins in the left 84 % of the
+  // width (the legend takes the rest): 20 mm fill 90 % of 336 px, and z = 0 is the middle row.
+  const double ppm = 0.9 * 0.84 * 400 / 20e-3;
   // Sphere centres in the front row: z = -3 mm (lower) and +3 mm (upper); look at the
   // brightest spot of a sphere, its centre, where the lit colour equals the colour itself.
-  const int cx = 200 + static_cast<int>(std::lround(-1e-3 * ppm));
+  const int cx = static_cast<int>(0.42 * 400) + static_cast<int>(std::lround(-1e-3 * ppm));
   const int y_low = 150 + static_cast<int>(std::lround(3e-3 * ppm));
   const int y_up = 150 - static_cast<int>(std::lround(3e-3 * ppm));
   EXPECT_LE(colour_distance(img.at(cx, y_low), categorical(0)), 12);
   EXPECT_LE(colour_distance(img.at(cx, y_up), categorical(1)), 12);
   // Outside the block: background.
   EXPECT_EQ(img.at(5, 5), (Rgb{0, 0, 0}));
-  EXPECT_EQ(img.at(200, 150 - static_cast<int>(7.5e-3 * ppm)), (Rgb{0, 0, 0}));
+  EXPECT_EQ(img.at(168, 150 - static_cast<int>(7.5e-3 * ppm)), (Rgb{0, 0, 0}));
+  // The legend in the right strip shows both side colours as flat squares (12 px: the font
+  // size at this height), and the model stays out of the strip.
+  int below = 0, above = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 336; x < img.width; ++x) {
+      below += img.at(x, y) == categorical(0);
+      above += img.at(x, y) == categorical(1);
+    }
+  EXPECT_GE(below, 100);
+  EXPECT_GE(above, 100);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 336; x < 344; ++x) EXPECT_EQ(img.at(x, y), (Rgb{0, 0, 0})) << x << "," << y;
 }
 
 TEST_F(RenderTool, ColourByScalarArrayFollowsTheMapAndDrawsAColourBar) {

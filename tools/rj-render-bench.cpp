@@ -92,7 +92,7 @@ int body(int argc, char** argv) {
   t0 = Clock::now();
   renderer.set_scene(scene);
   rj::render::Image image = renderer.render(rj::render::camera_for(
-      rj::render::View::iso, bounds, aspect, 0.05, rj::render::kColourBarReserve));
+      rj::render::View::iso, bounds, aspect, 0.05, rj::render::right_strip_reserve(scene)));
   const double first_s = seconds_since(t0);
 
   // Steady frames: the same particles from views turning about z, so every frame redraws
@@ -100,7 +100,7 @@ int body(int argc, char** argv) {
   std::vector<double> view_s, update_s;
   for (int f = 0; f < frames; ++f) {
     rj::render::Camera cam = rj::render::camera_for(rj::render::View::iso, bounds, aspect, 0.05,
-                                                    rj::render::kColourBarReserve);
+                                                    rj::render::right_strip_reserve(scene));
     const double a = 0.05 * (f + 1);
     const double dx = cam.position[0] - cam.focal_point[0],
                  dy = cam.position[1] - cam.focal_point[1];
@@ -113,8 +113,9 @@ int body(int argc, char** argv) {
   // Frames of a sequence: new particle data every frame (upload included).
   for (int f = 0; f < frames; ++f) {
     t0 = Clock::now();
-    image = renderer.render(scene, rj::render::camera_for(rj::render::View::iso, bounds, aspect,
-                                                          0.05, rj::render::kColourBarReserve));
+    image =
+        renderer.render(scene, rj::render::camera_for(rj::render::View::iso, bounds, aspect, 0.05,
+                                                      rj::render::right_strip_reserve(scene)));
     update_s.push_back(seconds_since(t0));
   }
   // A frame that drew nothing would time nothing: check that spheres reached the image.

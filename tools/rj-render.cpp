@@ -71,7 +71,7 @@ rj::render::Image draw(rj::render::SceneRenderer& renderer, rj::render::Scene sc
                        const std::array<double, 6>& bounds, const Settings& settings) {
   const rj::render::Camera camera = rj::render::camera_for(
       settings.view, bounds, static_cast<double>(settings.width) / settings.height, 0.05,
-      scene.colour_bar ? rj::render::kColourBarReserve : 0.0);
+      rj::render::right_strip_reserve(scene));
   if (settings.view == rj::render::View::section) {
     scene = rj::render::section(scene, rj::render::section_plane(bounds));
     if (scene.spheres.empty() && scene.discs.empty())
