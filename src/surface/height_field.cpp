@@ -31,6 +31,14 @@ HeightField resample_height_field(const SurfaceLocator& surface, double spacing)
         << " mm x " << ext.y() * 1e3 << " mm)";
     throw std::invalid_argument(msg.str());
   }
+  constexpr double max_nodes = 2e8; // 1.6 GB of heights
+  if (static_cast<double>(hf.nx) * static_cast<double>(hf.ny) > max_nodes) {
+    std::ostringstream msg;
+    msg << "--sampling " << spacing * 1e3 << " mm over " << ext.x() * 1e3 << " mm x "
+        << ext.y() * 1e3 << " mm needs " << static_cast<double>(hf.nx) * static_cast<double>(hf.ny)
+        << " nodes (at most 2e8): coarsen --sampling or check the units";
+    throw std::invalid_argument(msg.str());
+  }
   hf.x0 = b.min.x() + 0.5 * (ext.x() - spacing * static_cast<double>(hf.nx - 1));
   hf.y0 = b.min.y() + 0.5 * (ext.y() - spacing * static_cast<double>(hf.ny - 1));
   hf.z.assign(hf.nx * hf.ny, std::numeric_limits<double>::quiet_NaN());
