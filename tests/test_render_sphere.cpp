@@ -120,6 +120,21 @@ TEST(RenderSphere, TwoWindowsAndTwoScenesInOneProcess) {
   EXPECT_NEAR(bd.radius(), 0.1 * H, 2.0);
 }
 
+TEST(RenderSphere, TwoLiveWindowsInterleaved) {
+  // Each window has its own context; rendering one must not disturb the other's buffers.
+  SceneRenderer left(W, H), right(W / 2, H / 2);
+  left.set_scene(red_sphere({-0.5, 0, 0}, 0.2));
+  right.set_scene(red_sphere({0.5, 0, 0}, 0.2));
+  for (int round = 0; round < 2; ++round) {
+    const Blob a = find_blob(left.render(looking_down()), reddish);
+    const Blob b = find_blob(right.render(looking_down()), reddish);
+    EXPECT_NEAR(a.cx, W / 2.0 - 0.5 * H / 2.0, 2.0) << round;
+    EXPECT_NEAR(a.radius(), 0.2 * H / 2.0, 2.0) << round;
+    EXPECT_NEAR(b.cx, W / 4.0 + 0.5 * H / 4.0, 2.0) << round;
+    EXPECT_NEAR(b.radius(), 0.2 * H / 4.0, 2.0) << round;
+  }
+}
+
 TEST(RenderSphere, ManySpheresWithOwnColoursAndRadii) {
   Scene s;
   Spheres sp;
