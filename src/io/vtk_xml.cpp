@@ -6,15 +6,22 @@
 #include <atomic>
 #include <bit>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string_view>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <type_traits>
+#include <unistd.h>
 #include <utility>
 #include <zlib.h>
 
@@ -130,10 +137,14 @@ constexpr size_t kChecksumDigits = 20;
 // enough that a 1M-point array (8-24 MB) splits into dozens of blocks for the threads.
 constexpr size_t kBlockSize = size_t{1} << 18;
 
-// zlib level 1. Measured on 1M random particles (positions, velocities, radii, ids ...):
-// level 1 writes about 4x faster than level 6, and the files are within a few percent of the
-// size, because the mantissas of simulated doubles are close to random and do not compress.
+// zlib level 1. Measured on 1M particles with 9 arrays (random positions, velocities, radii;
+// sequential ids; flags): deflate CPU time 3.5 s at level 1, 6.0 s at level 6, for files of
+// 116.2 and 116.0 MB: simulated doubles have near-random mantissas that no level compresses.
 constexpr int kDefaultLevel = 1;
+// For such arrays even level 1's string matching is wasted; Z_RLE (runs only, then Huffman)
+// cut the deflate time to 1.6 s for a 4% larger file. Arrays whose first block level 1 does
+// shrink below this ratio (constants, repeated patterns) keep full matching.
+constexpr double kMatchingPaysBelow = 0.85;
 
 // ---------------------------------------------------------------------------------------------
 // Writer
@@ -158,59 +169,144 @@ void put_u64(std::string& out, uint64_t v) {
 
 // One array in the appended section, in VTK's layout: either [nbytes] + raw bytes, or
 // [nblocks, block size, last block size (0 = full), compressed size of each block] + blocks.
+// An uninitialised buffer for large transient data, backed by transparent huge pages where the
+// kernel offers them (Debian's default is "madvise"). On this VM a first touch of a 4 KiB page
+// costs about 30 us, i.e. about 1 s per 100 MB; with huge pages the same touch is ~30x cheaper,
+// which was the largest single cost of writing and reading a 1M-particle file.
+class Buffer {
+public:
+  explicit Buffer(size_t bytes) : size_(bytes) {
+    constexpr size_t huge = size_t{2} << 20;
+    const size_t rounded = (bytes + huge - 1) / huge * huge;
+    data_ = static_cast<unsigned char*>(std::aligned_alloc(huge, rounded ? rounded : huge));
+    if (!data_) throw std::bad_alloc();
+    if (rounded >= huge) ::madvise(data_, rounded, MADV_HUGEPAGE); // a hint; failure is harmless
+  }
+  ~Buffer() { std::free(data_); }
+  Buffer(Buffer&& o) noexcept : data_(std::exchange(o.data_, nullptr)), size_(o.size_) {}
+  Buffer(const Buffer&) = delete;
+  Buffer& operator=(const Buffer&) = delete;
+  Buffer& operator=(Buffer&&) = delete;
+  unsigned char* data() const { return data_; }
+  size_t size() const { return size_; }
+
+private:
+  unsigned char* data_;
+  size_t size_;
+};
+
+// Same hint for a container's storage, before it is first touched.
+void advise_huge(const void* p, size_t bytes) {
+  if (bytes < (size_t{4} << 20)) return;
+  const uintptr_t b = (reinterpret_cast<uintptr_t>(p) + 4095) & ~uintptr_t{4095};
+  const uintptr_t e = (reinterpret_cast<uintptr_t>(p) + bytes) & ~uintptr_t{4095};
+  if (e > b) ::madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
+}
+template <class V> void resize_fresh(V& v, size_t n) {
+  v.reserve(n);
+  advise_huge(v.data(), n * sizeof(typename V::value_type));
+  v.resize(n);
+}
+
+// One array in the appended section, in VTK's layout: either [nbytes] + raw bytes, or
+// [nblocks, block size, last block size (0 = full), compressed size of each block] + blocks.
 struct EncodedBlob {
   std::string header;
-  std::vector<std::string> blocks; // compressed
-  Blob raw{nullptr, 0};            // when uncompressed
+  std::vector<std::pair<size_t, size_t>> blocks; // compressed: (offset in scratch, size)
+  Blob raw{nullptr, 0};                          // uncompressed
   size_t size() const {
     size_t n = header.size() + raw.bytes;
-    for (const auto& b : blocks) n += b.size();
+    for (const auto& b : blocks) n += b.second;
     return n;
   }
 };
 
-std::vector<EncodedBlob> encode(const std::vector<Blob>& blobs, bool compress, int level,
-                                const std::string& file) {
-  std::vector<EncodedBlob> out(blobs.size());
+struct Encoded {
+  std::vector<EncodedBlob> blobs;
+  std::unique_ptr<Buffer> scratch; // compressed blocks
+};
+
+Encoded encode(const std::vector<Blob>& blobs, bool compress, int level, const std::string& file) {
+  Encoded out;
+  out.blobs.resize(blobs.size());
   if (!compress) {
     for (size_t i = 0; i < blobs.size(); ++i) {
-      put_u64(out[i].header, blobs[i].bytes);
-      out[i].raw = blobs[i];
+      put_u64(out.blobs[i].header, blobs[i].bytes);
+      out.blobs[i].raw = blobs[i];
     }
     return out;
   }
   struct Task {
-    size_t blob, block;
+    size_t blob, block, slot;
   };
   std::vector<Task> tasks;
+  size_t slots = 0;
   for (size_t i = 0; i < blobs.size(); ++i) {
     const size_t nblocks = (blobs[i].bytes + kBlockSize - 1) / kBlockSize;
-    out[i].blocks.resize(nblocks);
-    for (size_t k = 0; k < nblocks; ++k) tasks.push_back({i, k});
+    out.blobs[i].blocks.resize(nblocks);
+    for (size_t k = 0; k < nblocks; ++k) {
+      tasks.push_back({i, k, slots});
+      slots +=
+          compressBound(static_cast<uLong>(std::min(kBlockSize, blobs[i].bytes - k * kBlockSize)));
+    }
   }
+  out.scratch = std::make_unique<Buffer>(slots);
+  unsigned char* scratch = out.scratch->data();
   std::atomic<bool> failed{false};
-  const long ntasks = static_cast<long>(tasks.size());
+
+  // Try each array's first block with full matching to choose its strategy.
+  std::vector<int> strategy(blobs.size(), Z_DEFAULT_STRATEGY);
+  const long nblobs = static_cast<long>(blobs.size());
 #pragma omp parallel for schedule(dynamic)
-  for (long t = 0; t < ntasks; ++t) {
-    const Task& task = tasks[static_cast<size_t>(t)];
-    const Blob& b = blobs[task.blob];
-    const size_t begin = task.block * kBlockSize;
-    const size_t len = std::min(kBlockSize, b.bytes - begin);
-    std::string& dst = out[task.blob].blocks[task.block];
-    uLongf dlen = compressBound(static_cast<uLong>(len));
-    dst.resize(dlen);
-    if (compress2(reinterpret_cast<Bytef*>(dst.data()), &dlen, b.data + begin,
-                  static_cast<uLong>(len), level) != Z_OK)
+  for (long i = 0; i < nblobs; ++i) {
+    const Blob& b = blobs[static_cast<size_t>(i)];
+    if (b.bytes <= kBlockSize) continue; // one block: not worth a trial
+    std::vector<unsigned char> trial(compressBound(static_cast<uLong>(kBlockSize)));
+    uLongf n = static_cast<uLongf>(trial.size());
+    if (compress2(trial.data(), &n, b.data, static_cast<uLong>(kBlockSize), level) != Z_OK)
       failed = true;
-    dst.resize(dlen);
+    else if (static_cast<double>(n) > kMatchingPaysBelow * static_cast<double>(kBlockSize))
+      strategy[static_cast<size_t>(i)] = Z_RLE;
+  }
+
+  const long ntasks = static_cast<long>(tasks.size());
+#pragma omp parallel
+  {
+    // One deflate state per thread, reset per block: compress2() would allocate and fault in
+    // about 270 KB of fresh state for every block.
+    z_stream z{};
+    const bool ready = deflateInit(&z, level) == Z_OK;
+    int current = Z_DEFAULT_STRATEGY;
+    if (!ready) failed = true;
+#pragma omp for schedule(dynamic)
+    for (long t = 0; t < ntasks; ++t) {
+      if (!ready) continue;
+      const Task& task = tasks[static_cast<size_t>(t)];
+      const Blob& b = blobs[task.blob];
+      const size_t begin = task.block * kBlockSize;
+      const size_t len = std::min(kBlockSize, b.bytes - begin);
+      deflateReset(&z);
+      z.next_in = const_cast<Bytef*>(b.data + begin);
+      z.avail_in = static_cast<uInt>(len);
+      z.next_out = scratch + task.slot;
+      z.avail_out = static_cast<uInt>(compressBound(static_cast<uLong>(len)));
+      if (strategy[task.blob] != current) {
+        // After a reset nothing is pending, so this flushes nothing.
+        current = strategy[task.blob];
+        if (deflateParams(&z, level, current) != Z_OK) failed = true;
+      }
+      if (deflate(&z, Z_FINISH) != Z_STREAM_END) failed = true;
+      out.blobs[task.blob].blocks[task.block] = {task.slot, static_cast<size_t>(z.total_out)};
+    }
+    if (ready) deflateEnd(&z);
   }
   if (failed) throw std::runtime_error(file + ": cannot write: zlib compression failed");
   for (size_t i = 0; i < blobs.size(); ++i) {
-    const size_t nblocks = out[i].blocks.size();
-    put_u64(out[i].header, nblocks);
-    put_u64(out[i].header, kBlockSize);
-    put_u64(out[i].header, blobs[i].bytes % kBlockSize);
-    for (const auto& blk : out[i].blocks) put_u64(out[i].header, blk.size());
+    EncodedBlob& e = out.blobs[i];
+    put_u64(e.header, e.blocks.size());
+    put_u64(e.header, kBlockSize);
+    put_u64(e.header, blobs[i].bytes % kBlockSize);
+    for (const auto& blk : e.blocks) put_u64(e.header, blk.second);
   }
   return out;
 }
@@ -329,7 +425,8 @@ void write_vtp(const std::filesystem::path& path, const PolyData& data,
     blobs.push_back(blob_of(c->connectivity));
     blobs.push_back(blob_of(c->offsets));
   }
-  const std::vector<EncodedBlob> enc = encode(blobs, options.compress, level, file);
+  const Encoded encoded = encode(blobs, options.compress, level, file);
+  const std::vector<EncodedBlob>& enc = encoded.blobs;
   std::vector<uint64_t> offsets(enc.size());
   uint64_t payload = 0;
   for (size_t i = 0; i < enc.size(); ++i) {
@@ -390,11 +487,18 @@ void write_vtp(const std::filesystem::path& path, const PolyData& data,
   x += "    </Piece>\n  </PolyData>\n  <AppendedData encoding=\"raw\">\n   _";
   const std::string_view tail = "\n  </AppendedData>\n</VTKFile>\n";
 
-  x.reserve(x.size() + payload + tail.size());
+  {
+    std::string big;
+    big.reserve(x.size() + payload + tail.size());
+    advise_huge(big.data(), big.capacity());
+    big += x;
+    x.swap(big);
+  }
   for (const EncodedBlob& e : enc) {
     x += e.header;
     if (e.raw.bytes) x.append(reinterpret_cast<const char*>(e.raw.data), e.raw.bytes);
-    for (const auto& b : e.blocks) x += b;
+    for (const auto& [at, n] : e.blocks)
+      x.append(reinterpret_cast<const char*>(encoded.scratch->data() + at), n);
   }
   x += tail;
 
@@ -817,7 +921,8 @@ void decode_binary(const unsigned char* p, size_t avail, size_t nbytes, Alloc al
     out_of_range("header declares " + std::to_string(nblocks) + " blocks");
   uint64_t total = 0;
   if (nblocks > 0) {
-    if (bsize == 0 || last > bsize || !mul_ok(nblocks - 1, bsize, total) ||
+    if (bsize == 0 || bsize > std::numeric_limits<uInt>::max() || last > bsize ||
+        !mul_ok(nblocks - 1, bsize, total) ||
         __builtin_add_overflow(total, last ? last : bsize, &total))
       src.fail("corrupt: " + what + ": bad compression header");
   }
@@ -829,19 +934,30 @@ void decode_binary(const unsigned char* p, size_t avail, size_t nbytes, Alloc al
   coff[0] = header;
   for (uint64_t k = 0; k < nblocks; ++k) {
     const uint64_t c = get_header_word(p + (3 + k) * hw, hw);
+    if (c > std::numeric_limits<uInt>::max())
+      src.fail("corrupt: " + what + ": bad compression header");
     if (c > avail - coff[k]) out_of_range("block " + std::to_string(k) + " runs past the data");
     coff[k + 1] = coff[k] + c;
   }
   unsigned char* dst = alloc();
   std::atomic<long> bad{-1};
   const long nb = static_cast<long>(nblocks);
-#pragma omp parallel for schedule(dynamic)
-  for (long k = 0; k < nb; ++k) {
-    const uint64_t want = (k == nb - 1 && last) ? last : bsize;
-    uLongf got = static_cast<uLongf>(want);
-    const int rc = uncompress(dst + static_cast<uint64_t>(k) * bsize, &got, p + coff[k],
-                              static_cast<uLong>(coff[k + 1] - coff[k]));
-    if (rc != Z_OK || got != want) bad = k;
+#pragma omp parallel if (nb > 1)
+  {
+    // One inflate state per thread, reset per block, instead of uncompress()'s per call.
+    z_stream z{};
+    const bool ready = inflateInit(&z) == Z_OK;
+#pragma omp for schedule(dynamic)
+    for (long k = 0; k < nb; ++k) {
+      const uint64_t want = (k == nb - 1 && last) ? last : bsize;
+      inflateReset(&z);
+      z.next_in = const_cast<Bytef*>(p + coff[k]);
+      z.avail_in = static_cast<uInt>(coff[k + 1] - coff[k]);
+      z.next_out = dst + static_cast<uint64_t>(k) * bsize;
+      z.avail_out = static_cast<uInt>(want);
+      if (!ready || inflate(&z, Z_FINISH) != Z_STREAM_END || z.total_out != want) bad = k;
+    }
+    if (ready) inflateEnd(&z);
   }
   if (bad >= 0)
     src.fail("corrupt: " + what + ": zlib error in block " + std::to_string(bad.load()));
@@ -933,7 +1049,7 @@ bool parse_ascii_into(std::string_view text, Scalar type, std::vector<Out>& out)
 
 template <class In, class Out> void convert(const std::string& bytes, std::vector<Out>& out) {
   const size_t n = bytes.size() / sizeof(In);
-  out.resize(n);
+  resize_fresh(out, n);
   for (size_t i = 0; i < n; ++i) {
     In v;
     std::memcpy(&v, bytes.data() + i * sizeof(In), sizeof(In));
@@ -1026,7 +1142,7 @@ ArrayValues read_values(const Element& e, uint64_t count, const Source& src,
     std::visit(
         [&](auto& vec) {
           const auto alloc = [&] {
-            vec.resize(count);
+            resize_fresh(vec, count);
             return reinterpret_cast<unsigned char*>(vec.data());
           };
           decode_binary(p, avail, nbytes, alloc, src, what);
@@ -1036,7 +1152,7 @@ ArrayValues read_values(const Element& e, uint64_t count, const Source& src,
   }
   std::string bytes;
   const auto alloc = [&] {
-    bytes.resize(nbytes);
+    resize_fresh(bytes, nbytes);
     return reinterpret_cast<unsigned char*>(bytes.data());
   };
   decode_binary(p, avail, nbytes, alloc, src, what);
@@ -1177,6 +1293,38 @@ struct VtkDocument {
   size_t end;       // content_end()
 };
 
+// The whole file, in huge pages (see Buffer); the messages are read_file()'s.
+Buffer load(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw std::runtime_error(name + ": no such file");
+  if (std::filesystem::is_directory(path, ec))
+    throw std::runtime_error(name + ": is a directory, expected a file");
+  const int fd = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(name + ": cannot open: " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || st.st_size < 0) {
+    ::close(fd);
+    throw std::runtime_error(name + ": cannot open: " + std::strerror(errno));
+  }
+  Buffer b(static_cast<size_t>(st.st_size));
+  size_t got = 0;
+  while (got < b.size()) {
+    const ssize_t r = ::read(fd, b.data() + got, b.size() - got);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) {
+      const int err = errno;
+      ::close(fd);
+      // The file shrank while being read: the writer was not atomic.
+      if (r == 0) throw std::runtime_error(name + ": truncated (shrank while being read)");
+      throw std::runtime_error(name + ": cannot read: " + std::strerror(err));
+    }
+    got += static_cast<size_t>(r);
+  }
+  ::close(fd);
+  return b;
+}
+
 // Checks the parts every VTK XML reader needs.
 VtkDocument parse_vtk(std::string_view bytes, const Failure& fail, std::string_view want) {
   if (bytes.empty()) fail("empty file");
@@ -1206,7 +1354,8 @@ VtkDocument parse_vtk(std::string_view bytes, const Failure& fail, std::string_v
 } // namespace
 
 PolyData read_vtp(const std::filesystem::path& path) {
-  const std::string bytes = read_file(path);
+  const Buffer file = load(path);
+  const std::string_view bytes(reinterpret_cast<const char*>(file.data()), file.size());
   const Failure fail{path.string()};
   const VtkDocument doc = parse_vtk(bytes, fail, "PolyData");
   const Element& root = doc.root;
@@ -1322,7 +1471,8 @@ PolyData read_vtp(const std::filesystem::path& path) {
 }
 
 std::vector<CollectionEntry> read_pvd(const std::filesystem::path& path) {
-  const std::string bytes = read_file(path);
+  const Buffer file = load(path);
+  const std::string_view bytes(reinterpret_cast<const char*>(file.data()), file.size());
   const Failure fail{path.string()};
   const VtkDocument doc = parse_vtk(bytes, fail, "Collection");
   const Element& root = doc.root;
