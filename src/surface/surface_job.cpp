@@ -125,7 +125,8 @@ nlohmann::json surface_report(const SurfaceJob& job, const SurfaceResult& r) {
   const SurfaceMetrics& m = r.metrics;
   json directional = json::array();
   for (const auto& d : m.directional)
-    directional.push_back({{"azimuth_deg", d.azimuth / deg},
+    // k·step in radians comes back as 14.999999999999998°: round to a nano-degree.
+    directional.push_back({{"azimuth_deg", std::round(d.azimuth / deg * 1e9) / 1e9},
                            {"A0", d.a0},
                            {"theta_max_deg", d.theta_max / deg},
                            {"C", d.c},
