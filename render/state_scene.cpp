@@ -7,6 +7,9 @@ namespace rj::render {
 
 namespace {
 
+// The colour of surfaces and particles when nothing is mapped: light enough to show shading.
+constexpr Rgb kPlain{200, 200, 200};
+
 std::vector<double> as_doubles(const vtk::DataArray& a) {
   return std::visit(
       [](const auto& v) {
@@ -16,19 +19,61 @@ std::vector<double> as_doubles(const vtk::DataArray& a) {
       a.values);
 }
 
+std::string names(const std::vector<vtk::DataArray>& arrays) {
+  std::string known;
+  for (const auto& p : arrays) known += (known.empty() ? "" : ", ") + p.name;
+  return known.empty() ? "none" : known;
+}
+
+void check_size(const vtk::DataArray& a, size_t tuples, const char* kind, const char* items) {
+  if (a.components < 1 || a.tuples() != tuples ||
+      a.size() != a.tuples() * static_cast<size_t>(a.components))
+    throw std::runtime_error(std::string(kind) + " array '" + a.name + "' has " +
+                             std::to_string(a.tuples()) + " tuples for " + std::to_string(tuples) +
+                             " " + items);
+}
+
 const vtk::DataArray& point_array_sized(const vtk::PolyData& state, const std::string& name) {
   const vtk::DataArray* a = state.find_point_array(name);
-  if (!a) {
-    std::string known;
-    for (const auto& p : state.point_data) known += (known.empty() ? "" : ", ") + p.name;
-    throw std::runtime_error("no point array '" + name + "' in the state (it has: " +
-                             (known.empty() ? std::string("none") : known) + ")");
-  }
-  if (a->components < 1 || a->tuples() != state.point_count() ||
-      a->size() != a->tuples() * static_cast<size_t>(a->components))
-    throw std::runtime_error("point array '" + name + "' has " + std::to_string(a->tuples()) +
-                             " tuples for " + std::to_string(state.point_count()) + " points");
+  if (!a)
+    throw std::runtime_error("no point array '" + name +
+                             "' (the file has: " + names(state.point_data) + ")");
+  check_size(*a, state.point_count(), "point", "points");
   return *a;
+}
+
+// Per-polygon values: the cell array of that name, else the point array averaged over each
+// polygon's corners.
+std::vector<double> polygon_values(const vtk::PolyData& state, const std::string& name) {
+  const size_t first = state.verts.size() + state.lines.size();
+  const size_t n = state.polys.size();
+  if (const vtk::DataArray* c = state.find_cell_array(name)) {
+    check_size(*c, first + n, "cell", "cells");
+    const std::vector<double> all = scalar_values(*c);
+    return {all.begin() + static_cast<std::ptrdiff_t>(first), all.end()};
+  }
+  const vtk::DataArray* p = state.find_point_array(name);
+  if (!p)
+    throw std::runtime_error("no cell or point array '" + name +
+                             "' (the file has cell arrays: " + names(state.cell_data) +
+                             "; point arrays: " + names(state.point_data) + ")");
+  check_size(*p, state.point_count(), "point", "points");
+  const std::vector<double> at_points = scalar_values(*p);
+  std::vector<double> out(n);
+  int64_t begin = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const int64_t end = state.polys.offsets[k];
+    double sum = 0.0;
+    for (int64_t j = begin; j < end; ++j)
+      sum += at_points[static_cast<size_t>(state.polys.connectivity[static_cast<size_t>(j)])];
+    out[k] = end > begin ? sum / static_cast<double>(end - begin) : NAN;
+    begin = end;
+  }
+  return out;
+}
+
+Rgb side_colour(double side) {
+  return side < 0 ? categorical(0) : side > 0 ? categorical(1) : Colormap::nan_colour();
 }
 
 } // namespace
@@ -46,50 +91,102 @@ std::vector<double> scalar_values(const vtk::DataArray& array) {
   return out;
 }
 
-Scene particle_scene(const vtk::PolyData& state, const ParticleColouring& colouring) {
+Scene state_scene(const vtk::PolyData& state, const StateColouring& colouring) {
   const size_t n = state.point_count();
-  if (n == 0) throw std::runtime_error("the state has no particles (no points)");
-  const vtk::DataArray& radius_array = point_array_sized(state, "radius_m");
-  if (radius_array.components != 1)
-    throw std::runtime_error("point array 'radius_m' must have one component");
-  const std::vector<double> radii = as_doubles(radius_array);
+  const bool has_particles = n > 0 && state.find_point_array("radius_m") != nullptr;
+  const bool has_polygons = state.polys.size() > 0;
+  if (!has_particles && !has_polygons)
+    throw std::runtime_error("nothing to draw: no particles (points with radius_m) and no "
+                             "polygons (the file has point arrays: " +
+                             names(state.point_data) + ")");
+  if (state.polys.offsets.size() &&
+      state.polys.offsets.back() != static_cast<int64_t>(state.polys.connectivity.size()))
+    throw std::runtime_error("polygon offsets do not match their connectivity");
+  for (int64_t id : state.polys.connectivity)
+    if (id < 0 || static_cast<size_t>(id) >= n)
+      throw std::runtime_error("polygon point index " + std::to_string(id) + " out of range");
+
+  const std::string& by = colouring.by;
+  const bool mapped = by != "side" && by != "none";
+  // Values first, for both kinds, so that one range covers everything drawn.
+  std::vector<double> particle_values, mesh_values;
+  Scene scene;
 
   Spheres spheres;
-  spheres.centres.resize(n);
-  spheres.radii = radii;
-  for (size_t i = 0; i < n; ++i) {
-    spheres.centres[i] = {state.points[3 * i], state.points[3 * i + 1], state.points[3 * i + 2]};
-    if (!(radii[i] > 0.0) || !std::isfinite(radii[i]))
-      throw std::runtime_error("particle " + std::to_string(i) + " has radius_m " +
-                               std::to_string(radii[i]) + " (must be positive)");
+  if (has_particles) {
+    const vtk::DataArray& radius_array = point_array_sized(state, "radius_m");
+    if (radius_array.components != 1)
+      throw std::runtime_error("point array 'radius_m' must have one component");
+    spheres.radii = as_doubles(radius_array);
+    spheres.centres.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      spheres.centres[i] = {state.points[3 * i], state.points[3 * i + 1], state.points[3 * i + 2]};
+      if (!(spheres.radii[i] > 0.0) || !std::isfinite(spheres.radii[i]))
+        throw std::runtime_error("particle " + std::to_string(i) + " has radius_m " +
+                                 std::to_string(spheres.radii[i]) + " (must be positive)");
+    }
+    if (mapped) particle_values = scalar_values(point_array_sized(state, by));
+  }
+  Mesh mesh;
+  if (has_polygons) {
+    mesh.points.resize(n);
+    for (size_t i = 0; i < n; ++i)
+      mesh.points[i] = {state.points[3 * i], state.points[3 * i + 1], state.points[3 * i + 2]};
+    mesh.connectivity = state.polys.connectivity;
+    mesh.offsets = state.polys.offsets;
+    if (mapped) mesh_values = polygon_values(state, by);
   }
 
-  Scene scene;
-  if (colouring.by == "side") {
+  if (mapped) {
+    std::pair<double, double> range;
+    if (colouring.range) {
+      range = *colouring.range;
+      if (!(range.second > range.first))
+        throw std::runtime_error("colour range must have min < max");
+    } else {
+      std::vector<double> all = particle_values;
+      all.insert(all.end(), mesh_values.begin(), mesh_values.end());
+      range = finite_range(all);
+    }
+    const vtk::DataArray* a = state.find_point_array(by);
+    if (!a) a = state.find_cell_array(by);
+    ColourBar bar;
+    bar.title = a && a->components > 1 ? "|" + by + "|" : by;
+    bar.min = range.first;
+    bar.max = range.second;
+    spheres.colours = map_values(particle_values, bar.map, bar.min, bar.max);
+    mesh.colours = map_values(mesh_values, bar.map, bar.min, bar.max);
+    scene.colour_bar = bar;
+  } else if (by == "none") {
+    spheres.colours = {kPlain};
+    mesh.colours = {kPlain};
+  } else {
     const std::vector<double> side = scalar_values(point_array_sized(state, "side"));
-    spheres.colours.resize(n);
     bool below = false, above = false, neither = false;
-    for (double v : side) (v < 0 ? below : v > 0 ? above : neither) = true;
+    auto note = [&](double v) { (v < 0 ? below : v > 0 ? above : neither) = true; };
+    if (has_particles) {
+      spheres.colours.resize(n);
+      for (size_t i = 0; i < n; ++i) {
+        spheres.colours[i] = side_colour(side[i]);
+        note(side[i]);
+      }
+    }
+    if (has_polygons) {
+      // A polygon takes its first corner's side: surfaces are labelled per vertex.
+      int64_t begin = 0;
+      for (int64_t end : mesh.offsets) {
+        const double v = side[static_cast<size_t>(mesh.connectivity[static_cast<size_t>(begin)])];
+        mesh.colours.push_back(side_colour(v));
+        note(v);
+        begin = end;
+      }
+    }
     if (below) scene.legend.push_back({"below joint", categorical(0)});
     if (above) scene.legend.push_back({"above joint", categorical(1)});
     if (neither) scene.legend.push_back({"no side", Colormap::nan_colour()});
-    for (size_t i = 0; i < n; ++i)
-      spheres.colours[i] = side[i] < 0   ? categorical(0)
-                           : side[i] > 0 ? categorical(1)
-                                         : Colormap::nan_colour();
-  } else {
-    const vtk::DataArray& a = point_array_sized(state, colouring.by);
-    const std::vector<double> values = scalar_values(a);
-    auto [lo, hi] = colouring.range ? *colouring.range : finite_range(values);
-    if (colouring.range && !(hi > lo)) throw std::runtime_error("colour range must have min < max");
-    ColourBar bar;
-    bar.title = a.components == 1 ? a.name : "|" + a.name + "|";
-    bar.min = lo;
-    bar.max = hi;
-    spheres.colours = map_values(values, bar.map, lo, hi);
-    scene.colour_bar = bar;
   }
-  scene.spheres.push_back(std::move(spheres));
+  if (has_particles) scene.spheres.push_back(std::move(spheres));
+  if (has_polygons) scene.meshes.push_back(std::move(mesh));
   scene.scale_bar = true;
   return scene;
 }

@@ -1,6 +1,6 @@
 #pragma once
-// Scenes from the solver's VTK XML state files: particles are the points, with radius_m and
-// any other point arrays, as in ParaView's DEM conventions.
+// Scenes from the solver's VTK XML files, following ParaView's DEM conventions: particles are
+// points with vertex cells and a radius_m array; surfaces (the joint, walls) are polygons.
 #include <optional>
 #include <string>
 #include <utility>
@@ -11,21 +11,24 @@
 
 namespace rj::render {
 
-struct ParticleColouring {
-  // "side" (categorical colours from the point array "side": -1 below the joint, +1 above,
-  // 0 neither) or the name of any numeric point array; vector arrays are shown by magnitude.
+struct StateColouring {
+  // "side": categorical colours from the point array "side" (-1 below the joint, +1 above,
+  // 0 neither), with a legend; "none": one plain colour; otherwise the name of a numeric array,
+  // shown through the sequential map with a colour bar titled by the name. Particles take a
+  // point array; polygons take a cell array of that name, or else the mean of the point array
+  // over their corners. Vector arrays are shown by magnitude.
   std::string by = "side";
-  // Value range for the colour map; the array's finite range when absent.
+  // Value range for the colour map; the finite range of the values drawn when absent.
   std::optional<std::pair<double, double>> range;
 };
 
-// One value per point: the array itself for one component, the Euclidean norm for more.
+// One value per tuple: the array itself for one component, the Euclidean norm for more.
 std::vector<double> scalar_values(const vtk::DataArray& array);
 
-// Spheres for every point, coloured as asked, with a colour bar titled by the array for scalar
-// colourings and a legend of the sides present for "side". Throws std::runtime_error naming the
-// array when radius_m or the colouring array is missing or has the wrong size, and for non-positive
-// or non-finite radii.
-Scene particle_scene(const vtk::PolyData& state, const ParticleColouring& colouring);
+// Spheres for the points when the file has a radius_m point array, and a mesh for its
+// polygons. Throws std::runtime_error naming the array when the colouring array is missing or
+// has the wrong size, for non-positive or non-finite radii, and when the file has neither
+// particles nor polygons.
+Scene state_scene(const vtk::PolyData& state, const StateColouring& colouring);
 
 } // namespace rj::render

@@ -217,6 +217,55 @@ TEST_F(RenderTool, RunDirectoryBecomesAPngSequenceWithOneCameraAndOneColourRange
   EXPECT_GT(high_b, 500);
 }
 
+// A 20 x 10 mm joint surface of two triangles at z = 0, with cell array damage (0 and 4) and
+// point array height_m.
+rj::vtk::PolyData surface() {
+  rj::vtk::PolyData d;
+  d.points = {-10e-3, -5e-3, 0, 10e-3, -5e-3, 0, 10e-3, 5e-3, 0, -10e-3, 5e-3, 0};
+  d.polys.connectivity = {0, 1, 2, 0, 2, 3};
+  d.polys.offsets = {3, 6};
+  d.cell_data.push_back({"damage_per_m2", 1, std::vector<double>{0.0, 4.0}});
+  d.point_data.push_back({"height_m", 1, std::vector<double>{0.0, 3e-3, 6e-3, 0.0}});
+  return d;
+}
+
+TEST_F(RenderTool, SurfaceTrianglesTakeTheColourOfTheirCellOrMeanPointValue) {
+  const fs::path file = dir / "surface.vtp";
+  rj::vtk::write_vtp(file, surface());
+  // Top view, colour bar: the 20 mm width fills 90 % of the left 84 % of 400 px.
+  const double ppm = 0.9 * 0.84 * 400 / 20e-3;
+  auto pixel = [&](const Image& img, double x, double y) {
+    return img.at(static_cast<int>(0.42 * 400 + x * ppm), static_cast<int>(150 - y * ppm));
+  };
+  const Colormap map = Colormap::sequential();
+  {
+    const fs::path png = dir / "damage.png";
+    const ToolRun r = run_tool(file.string() + " -o " + png.string() +
+                                   " --view top --color damage_per_m2 --width 400 --height 300",
+                               dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Image img = read_png(png);
+    // Centroids of the triangles: the damaged one (upper left) at the top of the map.
+    EXPECT_LE(colour_distance(pixel(img, 10e-3 / 3, -5e-3 / 3), map.at(0.0)), 3);
+    EXPECT_LE(colour_distance(pixel(img, -10e-3 / 3, 5e-3 / 3), map.at(1.0)), 3);
+  }
+  {
+    const fs::path png = dir / "height.png";
+    const ToolRun r = run_tool(file.string() + " -o " + png.string() +
+                                   " --view top --color height_m --width 400 --height 300",
+                               dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Image img = read_png(png);
+    // Means over the corners: (0 + 3 + 6) / 3 = 3 mm and (0 + 6 + 0) / 3 = 2 mm on a 2..3 mm
+    // range.
+    EXPECT_LE(colour_distance(pixel(img, 10e-3 / 3, -5e-3 / 3), map.at(1.0)), 3);
+    EXPECT_LE(colour_distance(pixel(img, -10e-3 / 3, 5e-3 / 3), map.at(0.0)), 3);
+  }
+  const ToolRun bad = run_tool(file.string() + " -o " + (dir / "x.png").string(), dir);
+  EXPECT_EQ(bad.code, 1); // "side" needs a side array
+  EXPECT_NE(bad.err.find("side"), std::string::npos) << bad.err;
+}
+
 TEST_F(RenderTool, BadInputGivesOneErrorLineAndNoImage) {
   const fs::path png = dir / "bad.png";
   struct Case {

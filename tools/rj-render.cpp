@@ -48,7 +48,7 @@ std::pair<double, double> parse_range(const std::string& text) {
 struct Settings {
   rj::render::View view = rj::render::View::iso;
   int width = 1600, height = 1000;
-  rj::render::ParticleColouring colouring;
+  rj::render::StateColouring colouring;
   rj::render::Rgb background;
   bool scale_bar = true;
 };
@@ -56,7 +56,7 @@ struct Settings {
 rj::render::Scene load(const fs::path& path, const Settings& settings) {
   const rj::vtk::PolyData state = rj::vtk::read_vtp(path);
   try {
-    rj::render::Scene scene = rj::render::particle_scene(state, settings.colouring);
+    rj::render::Scene scene = rj::render::state_scene(state, settings.colouring);
     scene.background = settings.background;
     scene.scale_bar = settings.scale_bar;
     return scene;
@@ -74,7 +74,7 @@ rj::render::Image draw(rj::render::SceneRenderer& renderer, rj::render::Scene sc
       rj::render::right_strip_reserve(scene));
   if (settings.view == rj::render::View::section) {
     scene = rj::render::section(scene, rj::render::section_plane(bounds));
-    if (scene.spheres.empty() && scene.discs.empty())
+    if (scene.spheres.empty() && scene.discs.empty() && scene.meshes.empty() && scene.lines.empty())
       throw std::runtime_error("the section plane through the middle of the box cuts no particle");
   }
   return renderer.render(scene, camera);
@@ -135,16 +135,18 @@ int body(int argc, char** argv) {
   namespace po = rj::cli::po;
   po::options_description options("Options");
   options.add_options()("state", po::value<std::string>()->required(),
-                        "state file (VTK XML PolyData, particles as points with radius_m), or a "
-                        "run's .pvd collection or run directory for a PNG sequence")(
+                        "state file (VTK XML PolyData: particles as points with radius_m, and/or "
+                        "polygons such as a joint surface), or a run's .pvd collection or run "
+                        "directory for a PNG sequence")(
       "output,o", po::value<std::string>()->required(),
       "PNG image to write; for a sequence, the directory for one PNG per frame")(
       "view", po::value<std::string>()->default_value("iso"), "iso, top, front or section")(
       "color", po::value<std::string>()->default_value("side"),
-      "'side' (point array side: below/above the joint) or any numeric point array name; "
-      "vector arrays by magnitude")("range", po::value<std::string>(),
-                                    "MIN,MAX of the colour map, in the array's units "
-                                    "(default: the array's range over all frames)")(
+      "'side' (point array side: below/above the joint), 'none' (plain), or the name of a "
+      "numeric point array (for polygons: cell array, else the point array's mean); vector "
+      "arrays by magnitude")("range", po::value<std::string>(),
+                             "MIN,MAX of the colour map, in the array's units "
+                             "(default: the array's range over all frames)")(
       "width", po::value<int>()->default_value(1600), "image width, pixels")(
       "height", po::value<int>()->default_value(1000),
       "image height, pixels")("background", po::value<std::string>()->default_value("black"),
