@@ -9,6 +9,8 @@
 #include <sstream>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include "io/atomic_file.hpp"
 #include "surface/export.hpp"
 #include "surface/import.hpp"
@@ -140,6 +142,32 @@ TEST(SurfaceFormats, VtpRoundTripIsExact) {
   ASSERT_EQ(back.triangles.size(), m.triangles.size());
   for (size_t k = 0; k < m.vertices.size(); ++k) EXPECT_EQ(back.vertices[k], m.vertices[k]);
   for (size_t k = 0; k < m.triangles.size(); ++k) EXPECT_EQ(back.triangles[k], m.triangles[k]);
+}
+
+// Two nodes instancing one mesh, one translated and one turned about z: the import merges both
+// with their transforms.
+TEST(SurfaceFormats, MeshesAreMergedWithTheirNodeTransforms) {
+  TempDir dir;
+  rj::SyntheticSpec s = sawtooth_spec();
+  const rj::TriangleMesh m = rj::make_synthetic_surface(s);
+  rj::write_mesh(m, dir.path / "one.gltf");
+  nlohmann::json doc = nlohmann::json::parse(rj::read_file(dir.path / "one.gltf"));
+  const double half = std::sqrt(0.5);
+  doc["nodes"] = {{{"mesh", 0}, {"translation", {0.5, 0.0, 0.0}}},
+                  {{"mesh", 0}, {"rotation", {0.0, 0.0, half, half}}}}; // 90° about z
+  doc["scenes"][0]["nodes"] = {0, 1};
+  rj::write_file_atomic(dir.path / "two.gltf", doc.dump());
+  const rj::ImportedMesh imported = rj::import_mesh(dir.path / "two.gltf");
+  EXPECT_EQ(imported.meshes, 2u);
+  ASSERT_EQ(imported.mesh.triangle_count(), 2 * m.triangle_count());
+  const rj::Bounds b = imported.mesh.bounds();
+  // The turned copy spans x in [−W/2, W/2] and y in [−L/2, L/2]; the moved one x up to 0.5 + L/2.
+  EXPECT_NEAR(b.min.x(), -s.width / 2, 1e-7);
+  EXPECT_NEAR(b.max.x(), 0.5 + s.length / 2, 1e-7);
+  EXPECT_NEAR(b.min.y(), -s.length / 2, 1e-7);
+  EXPECT_NEAR(b.max.y(), s.length / 2, 1e-7);
+  // Single precision 0.5 m from the origin: 3e-8 m on 0.5 mm edges.
+  EXPECT_NEAR(imported.mesh.total_area(), 2 * m.total_area(), float_slope * m.total_area());
 }
 
 std::string binary_stl_with_solid_header(const rj::TriangleMesh& m) {
