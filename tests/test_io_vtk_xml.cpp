@@ -706,6 +706,39 @@ TEST_F(VtkXml, ReadsFilesWrittenByVtk) {
   }
 }
 
+TEST_F(VtkXml, DamagedVtkFilesGiveErrorsNotCrashes) {
+  // VTK's own files carry no checksum: every inline and appended encoding is exercised on cut
+  // and flipped copies (run once under -fsanitize=address,undefined too).
+  const VtkSample s;
+  void (*modes[])(vtkXMLPolyDataWriter*) = {
+      [](vtkXMLPolyDataWriter*) {},
+      [](vtkXMLPolyDataWriter* w) { w->SetEncodeAppendedData(0); },
+      [](vtkXMLPolyDataWriter* w) { w->SetDataModeToBinary(); },
+      [](vtkXMLPolyDataWriter* w) { w->SetDataModeToAscii(); },
+  };
+  std::mt19937_64 rng(17);
+  for (auto setup : modes) {
+    const fs::path good = dir / "vtk.vtp";
+    vtkNew<vtkXMLPolyDataWriter> w;
+    w->SetFileName(good.c_str());
+    w->SetInputData(s.poly);
+    setup(w);
+    ASSERT_EQ(w->Write(), 1);
+    const std::string full = rj::read_file(good);
+    const fs::path p = dir / "bad.vtp";
+    for (size_t n = 1; n + 12 < full.size(); n += 1 + full.size() / 150) {
+      write_bytes(p, full.substr(0, n));
+      EXPECT_THAT(read_error(p), HasSubstr(p.string() + ": truncated")) << n;
+    }
+    for (int i = 0; i < 300; ++i) {
+      std::string bad = full;
+      bad[rng() % bad.size()] = static_cast<char>(rng());
+      write_bytes(p, bad);
+      (void)read_error(p);
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Collections
 

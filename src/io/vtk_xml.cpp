@@ -177,10 +177,14 @@ class Buffer {
 public:
   explicit Buffer(size_t bytes) : size_(bytes) {
     constexpr size_t huge = size_t{2} << 20;
-    const size_t rounded = (bytes + huge - 1) / huge * huge;
-    data_ = static_cast<unsigned char*>(std::aligned_alloc(huge, rounded ? rounded : huge));
+    if (bytes >= 2 * huge) {
+      const size_t rounded = (bytes + huge - 1) / huge * huge;
+      data_ = static_cast<unsigned char*>(std::aligned_alloc(huge, rounded));
+      if (data_) ::madvise(data_, rounded, MADV_HUGEPAGE); // a hint; failure is harmless
+    } else {
+      data_ = static_cast<unsigned char*>(std::malloc(bytes ? bytes : 1));
+    }
     if (!data_) throw std::bad_alloc();
-    if (rounded >= huge) ::madvise(data_, rounded, MADV_HUGEPAGE); // a hint; failure is harmless
   }
   ~Buffer() { std::free(data_); }
   Buffer(Buffer&& o) noexcept : data_(std::exchange(o.data_, nullptr)), size_(o.size_) {}
