@@ -29,6 +29,8 @@ namespace rj::render {
 
 struct SceneRenderer::Props {
   std::vector<vtkSmartPointer<vtkProp>> geometry;
+  // Built per frame (the scale bar depends on the camera); removed before the next frame.
+  std::vector<vtkSmartPointer<vtkProp>> overlays;
   Rgb background;
   bool scale_bar = false;
   bool has_colour_bar = false;
@@ -243,6 +245,7 @@ void SceneRenderer::set_scene(const Scene& scene) {
     next->has_colour_bar = true;
     next->colour_bar = *scene.colour_bar;
   }
+  for (const auto& p : next->geometry) window_.renderer()->AddViewProp(p);
   props_ = std::move(next);
   bounds_ = b;
 }
@@ -251,8 +254,14 @@ Image SceneRenderer::render(const Camera& camera) {
   if (props_->geometry.empty()) throw std::logic_error("SceneRenderer::render: no scene set");
   window_.make_current();
   vtkRenderer* ren = window_.renderer();
-  ren->RemoveAllViewProps();
-  for (const auto& p : props_->geometry) ren->AddViewProp(p);
+  // Only the overlays are replaced: removing a prop releases its GPU buffers, and the
+  // geometry's should survive from frame to frame.
+  for (const auto& p : props_->overlays) ren->RemoveViewProp(p);
+  props_->overlays.clear();
+  auto overlay = [&](vtkSmartPointer<vtkProp> p) {
+    ren->AddViewProp(p);
+    props_->overlays.push_back(std::move(p));
+  };
   const Rgb bg = props_->background;
   ren->SetBackground(bg.r / 255.0, bg.g / 255.0, bg.b / 255.0);
   const Rgb text = text_colour_on(bg);
@@ -260,13 +269,12 @@ Image SceneRenderer::render(const Camera& camera) {
   constexpr double strip_top = 0.95;
   double bar_top = strip_top;
   if (!props_->legend.empty()) {
-    ren->AddViewProp(make_legend(props_->legend, text, width(), height(), strip_top));
+    overlay(make_legend(props_->legend, text, width(), height(), strip_top));
     bar_top -= legend_height_fraction(props_->legend.size(), height());
   }
-  if (props_->has_colour_bar)
-    ren->AddViewProp(make_colour_bar(props_->colour_bar, text, height(), bar_top));
+  if (props_->has_colour_bar) overlay(make_colour_bar(props_->colour_bar, text, height(), bar_top));
   if (props_->scale_bar && camera.parallel)
-    ren->AddViewProp(make_scale_bar(pixels_per_metre(camera, height()), width(), height(), text));
+    overlay(make_scale_bar(pixels_per_metre(camera, height()), width(), height(), text));
 
   vtkCamera* cam = ren->GetActiveCamera();
   cam->SetPosition(camera.position.data());
