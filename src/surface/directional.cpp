@@ -51,24 +51,38 @@ double fit_exponent(const std::vector<double>& fraction, double a0) {
 
 } // namespace
 
-DirectionalRoughness directional_roughness(const TriangleMesh& mesh, double azimuth,
-                                           int thresholds) {
+namespace {
+
+// Per-triangle area vectors, computed once for all azimuths of a rose.
+struct Facets {
+  std::vector<Eigen::Vector3d> area_vector;
+  std::vector<double> area;
+  double total = 0;
+  explicit Facets(const TriangleMesh& mesh) {
+    const size_t n = mesh.triangle_count();
+    area_vector.resize(n);
+    area.resize(n);
+    for (size_t t = 0; t < n; ++t) {
+      area_vector[t] = mesh.area_vector(t);
+      area[t] = area_vector[t].norm();
+      total += area[t];
+    }
+  }
+};
+
+DirectionalRoughness directional(const Facets& f, double azimuth, int thresholds) {
   if (thresholds < 2) throw std::invalid_argument("directional roughness needs >= 2 thresholds");
   DirectionalRoughness r;
   r.azimuth = azimuth;
   const double tx = std::cos(azimuth), ty = std::sin(azimuth);
-  const size_t n = mesh.triangles.size();
+  const size_t n = f.area.size();
   std::vector<float> dip(n, 0.0f);
-  std::vector<double> area(n);
-  double total = 0, facing = 0;
+  double facing = 0;
   // Below this slope a triangle is level: rounding must not make a plane look rough.
   constexpr double level_slope = 1e-9;
   for (size_t t = 0; t < n; ++t) {
-    const Eigen::Vector3d av = mesh.area_vector(t);
-    const double a = av.norm();
-    area[t] = a;
-    total += a;
-    if (!(a > 0)) continue;
+    const Eigen::Vector3d& av = f.area_vector[t];
+    const double a = f.area[t];
     const double rise = -(av.x() * tx + av.y() * ty); // −(n·t)·|A|
     if (rise > level_slope * a && rise > level_slope * std::abs(av.z())) {
       const double theta = std::atan2(rise, av.z());
@@ -77,34 +91,41 @@ DirectionalRoughness directional_roughness(const TriangleMesh& mesh, double azim
       r.theta_max = std::max(r.theta_max, theta);
     }
   }
-  if (!(total > 0) || r.theta_max <= 0) return r;
-  r.a0 = facing / total;
+  if (!(f.total > 0) || r.theta_max <= 0) return r;
+  r.a0 = facing / f.total;
   std::vector<double> bins(static_cast<size_t>(thresholds), 0.0);
   for (size_t t = 0; t < n; ++t) {
     if (dip[t] <= 0) continue;
     auto b = static_cast<size_t>(std::floor(dip[t] / r.theta_max * thresholds));
-    bins[std::min(b, bins.size() - 1)] += area[t];
+    bins[std::min(b, bins.size() - 1)] += f.area[t];
   }
   std::vector<double> fraction(bins.size());
   double above = 0;
   for (size_t k = bins.size(); k-- > 0;) {
     above += bins[k];
-    fraction[k] = above / total;
+    fraction[k] = above / f.total;
   }
   r.c = fit_exponent(fraction, r.a0);
   r.theta_max_over_c_plus_1 = r.theta_max / (r.c + 1);
   return r;
 }
 
+} // namespace
+
+DirectionalRoughness directional_roughness(const TriangleMesh& mesh, double azimuth,
+                                           int thresholds) {
+  return directional(Facets(mesh), azimuth, thresholds);
+}
+
 std::vector<DirectionalRoughness> directional_roughness_rose(const TriangleMesh& mesh, double step,
                                                              int thresholds) {
   if (!(step > 0)) throw std::invalid_argument("directional roughness step must be positive");
+  const Facets facets(mesh);
   const auto count = static_cast<long>(std::ceil(2 * std::numbers::pi / step - 1e-9));
   std::vector<DirectionalRoughness> rose(static_cast<size_t>(count));
 #pragma omp parallel for schedule(dynamic)
   for (long k = 0; k < count; ++k)
-    rose[static_cast<size_t>(k)] =
-        directional_roughness(mesh, static_cast<double>(k) * step, thresholds);
+    rose[static_cast<size_t>(k)] = directional(facets, static_cast<double>(k) * step, thresholds);
   return rose;
 }
 

@@ -43,6 +43,17 @@ struct SceneMerger {
   std::vector<Eigen::Vector3d> loose_points; // vertices of meshes without triangles
   size_t meshes = 0;
 
+  // Reserving for the whole scene first: growing vectors of 3 million corners cost a second.
+  void reserve(const aiScene& scene) {
+    size_t vertices = 0, faces = 0;
+    for (unsigned k = 0; k < scene.mNumMeshes; ++k) {
+      vertices += scene.mMeshes[k]->mNumVertices;
+      faces += scene.mMeshes[k]->mNumFaces;
+    }
+    mesh.vertices.reserve(vertices);
+    mesh.triangles.reserve(faces);
+  }
+
   void visit(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent) {
     const aiMatrix4x4 world = parent * node.mTransformation;
     for (unsigned k = 0; k < node.mNumMeshes; ++k) {
@@ -121,6 +132,7 @@ ImportedMesh import_mesh(const std::filesystem::path& path) {
     }
     out.format = lower_extension(path).substr(1);
     SceneMerger merger;
+    merger.reserve(*scene);
     merger.visit(*scene, *scene->mRootNode, aiMatrix4x4());
     out.mesh = std::move(merger.mesh);
     out.meshes = merger.meshes;

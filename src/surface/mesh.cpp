@@ -4,7 +4,6 @@
 #include <cstring>
 #include <limits>
 #include <numeric>
-#include <unordered_map>
 
 namespace rj {
 
@@ -52,42 +51,57 @@ Bounds TriangleMesh::bounds() const {
 
 namespace {
 
-struct ExactKey {
-  double x, y, z;
-  bool operator==(const ExactKey& o) const { return std::memcmp(this, &o, sizeof(ExactKey)) == 0; }
-};
+uint64_t bits(double v) {
+  v += 0.0; // −0.0 becomes +0.0: the two are one point
+  uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
 
-struct ExactKeyHash {
-  size_t operator()(const ExactKey& k) const {
-    uint64_t h = 1469598103934665603ull;
-    uint64_t words[3];
-    std::memcpy(words, &k, sizeof words);
-    for (uint64_t w : words) {
-      h ^= w + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
-    }
-    return static_cast<size_t>(h);
-  }
-};
+uint64_t mix(uint64_t h) {
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdull;
+  h ^= h >> 33;
+  h *= 0xc4ceb9fe1a85ec53ull;
+  return h ^ (h >> 33);
+}
 
 } // namespace
 
 size_t weld_identical_vertices(TriangleMesh& mesh) {
-  std::unordered_map<ExactKey, uint32_t, ExactKeyHash> index;
-  index.reserve(mesh.vertices.size());
-  std::vector<uint32_t> remap(mesh.vertices.size());
+  // Open addressing over the kept vertices' indices: a 1-million-triangle STL brings 3 million
+  // corners, and std::unordered_map's node allocations made this the slowest step of an import.
+  const size_t n = mesh.vertices.size();
+  size_t capacity = 16;
+  while (capacity < 2 * n) capacity *= 2;
+  constexpr uint32_t empty = std::numeric_limits<uint32_t>::max();
+  std::vector<uint32_t> slots(capacity, empty);
+  std::vector<uint32_t> remap(n);
   std::vector<Eigen::Vector3d> kept;
-  kept.reserve(mesh.vertices.size() / 2);
-  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+  kept.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d& p = mesh.vertices[i];
-    // +0.0 for −0.0 so that the bitwise comparison sees them as one point.
-    const ExactKey key{p.x() + 0.0, p.y() + 0.0, p.z() + 0.0};
-    auto [it, inserted] = index.try_emplace(key, static_cast<uint32_t>(kept.size()));
-    if (inserted) kept.push_back(p);
-    remap[i] = it->second;
+    const uint64_t bx = bits(p.x()), by = bits(p.y()), bz = bits(p.z());
+    size_t slot = mix(bx ^ mix(by ^ mix(bz))) & (capacity - 1);
+    while (true) {
+      const uint32_t k = slots[slot];
+      if (k == empty) {
+        slots[slot] = static_cast<uint32_t>(kept.size());
+        remap[i] = static_cast<uint32_t>(kept.size());
+        kept.push_back(p);
+        break;
+      }
+      const Eigen::Vector3d& q = kept[k];
+      if (bits(q.x()) == bx && bits(q.y()) == by && bits(q.z()) == bz) {
+        remap[i] = k;
+        break;
+      }
+      slot = (slot + 1) & (capacity - 1);
+    }
   }
   for (auto& t : mesh.triangles)
     for (uint32_t& v : t) v = remap[v];
-  const size_t removed = mesh.vertices.size() - kept.size();
+  const size_t removed = n - kept.size();
   mesh.vertices = std::move(kept);
   return removed;
 }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <numeric>
-#include <unordered_set>
 
 namespace rj {
 namespace {
@@ -22,39 +21,38 @@ uint64_t edge_key(uint32_t a, uint32_t b) {
   return (static_cast<uint64_t>(a) << 32) | b;
 }
 
-struct TripleHash {
-  size_t operator()(const std::array<uint32_t, 3>& t) const {
-    uint64_t h = t[0];
-    h = h * 0x9e3779b97f4a7c15ull ^ t[1];
-    h = h * 0x9e3779b97f4a7c15ull ^ t[2];
-    return static_cast<size_t>(h ^ (h >> 29));
-  }
-};
-
 } // namespace
 
 MeshDefects repair_mesh(TriangleMesh& mesh) {
   MeshDefects d;
   const double diag2 = mesh.bounds().extent().squaredNorm();
   const double min_area = 1e-14 * diag2;
-  std::unordered_set<std::array<uint32_t, 3>, TripleHash> seen;
-  seen.reserve(mesh.triangles.size());
-  std::vector<std::array<uint32_t, 3>> kept;
-  kept.reserve(mesh.triangles.size());
+  // Duplicates by sorting the corner triples (a hash set was the slowest step on 1 M triangles);
+  // the first of equal triangles is kept, the rest keep their order.
+  std::vector<char> drop(mesh.triangles.size(), 0);
+  std::vector<std::pair<std::array<uint32_t, 3>, uint32_t>> sorted;
+  sorted.reserve(mesh.triangles.size());
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& tri = mesh.triangles[t];
     if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] || mesh.area(t) <= min_area) {
       ++d.degenerate_removed;
+      drop[t] = 1;
       continue;
     }
-    std::array<uint32_t, 3> sorted = tri;
-    std::sort(sorted.begin(), sorted.end());
-    if (!seen.insert(sorted).second) {
-      ++d.duplicate_removed;
-      continue;
-    }
-    kept.push_back(tri);
+    std::array<uint32_t, 3> key = tri;
+    std::sort(key.begin(), key.end());
+    sorted.emplace_back(key, static_cast<uint32_t>(t));
   }
+  std::sort(sorted.begin(), sorted.end());
+  for (size_t k = 1; k < sorted.size(); ++k)
+    if (sorted[k].first == sorted[k - 1].first) {
+      drop[sorted[k].second] = 1;
+      ++d.duplicate_removed;
+    }
+  std::vector<std::array<uint32_t, 3>> kept;
+  kept.reserve(mesh.triangles.size());
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+    if (!drop[t]) kept.push_back(mesh.triangles[t]);
   mesh.triangles = std::move(kept);
   remove_unused_vertices(mesh);
 
