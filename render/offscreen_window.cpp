@@ -29,6 +29,24 @@ struct OffscreenWindow::Impl {
   vtkSmartPointer<vtkRenderer> renderer;
   vtkNew<vtkCallbackCommand> make_current_cb, is_current_cb, supports_cb, is_direct_cb;
 
+  // Runs before the members are destroyed, so the VTK objects are reset here, in order, while
+  // the context still exists.
+  ~Impl() {
+    if (!context) return;
+    // GPU resources belong to this context: release them while it is current, before it goes.
+    if (window && OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, width, height)) {
+      if (renderer) {
+        renderer->RemoveAllViewProps();
+        window->RemoveRenderer(renderer);
+      }
+      renderer = nullptr;
+      window->Finalize();
+    }
+    renderer = nullptr;
+    window = nullptr;
+    OSMesaDestroyContext(context);
+  }
+
   void make_current() {
     if (!OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, width, height))
       throw std::runtime_error("OSMesaMakeCurrent failed");
@@ -100,24 +118,13 @@ OffscreenWindow::OffscreenWindow(int width, int height) : impl_(std::make_unique
   m.window->SetMapped(1);
   m.renderer = vtkSmartPointer<vtkRenderer>::New();
   m.window->AddRenderer(m.renderer);
-  if (!m.window->InitializeFromCurrentContext()) {
-    OSMesaDestroyContext(m.context);
+  if (!m.window->InitializeFromCurrentContext())
     throw std::runtime_error("VTK could not initialise from the OSMesa context");
-  }
 }
 
-OffscreenWindow::~OffscreenWindow() {
-  Impl& m = *impl_;
-  // GPU resources belong to this context: release them while it is current, before it goes.
-  if (OSMesaMakeCurrent(m.context, m.buffer.data(), GL_UNSIGNED_BYTE, m.width, m.height)) {
-    m.renderer->RemoveAllViewProps();
-    m.window->RemoveRenderer(m.renderer);
-    m.renderer = nullptr;
-    m.window->Finalize();
-  }
-  m.window = nullptr;
-  OSMesaDestroyContext(m.context);
-}
+// Impl's destructor releases VTK's resources in the context and then the context, also when
+// the constructor throws half-way.
+OffscreenWindow::~OffscreenWindow() = default;
 
 int OffscreenWindow::width() const {
   return impl_->width;
