@@ -138,12 +138,12 @@ constexpr size_t kChecksumDigits = 20;
 constexpr size_t kBlockSize = size_t{1} << 18;
 
 // zlib level 1. Measured on 1M particles with 9 arrays (random positions, velocities, radii;
-// sequential ids; flags): deflate CPU time 3.5 s at level 1, 6.0 s at level 6, for files of
-// 116.2 and 116.0 MB: simulated doubles have near-random mantissas that no level compresses.
+// sequential ids; flags): deflate took 2-2.7x the CPU time at level 6 than at level 1, for
+// files of 115.9 vs 116.2 MB: simulated doubles have near-random mantissas that no level shrinks.
 constexpr int kDefaultLevel = 1;
-// For such arrays even level 1's string matching is wasted; Z_RLE (runs only, then Huffman)
-// cut the deflate time to 1.6 s for a 4% larger file. Arrays whose first block level 1 does
-// shrink below this ratio (constants, repeated patterns) keep full matching.
+// For such arrays even level 1's string matching is wasted: Z_RLE (runs only, then Huffman)
+// deflates them about twice as fast and no larger. Arrays whose first block level 1 does shrink
+// below this ratio (ids, constants, repeated patterns) keep full matching; the mix gave 115.6 MB.
 constexpr double kMatchingPaysBelow = 0.85;
 
 // ---------------------------------------------------------------------------------------------
