@@ -133,6 +133,28 @@ TEST(SurfaceFormats, EveryWrittenFormatImportsToTheSameMetrics) {
   }
 }
 
+// A rough, tilted scan as a bare point cloud: its rim zig-zags in plan, and the Delaunay
+// triangles bridging the notches must be peeled off, leaving the grid's own triangle count.
+TEST(SurfaceFormats, TiltedRoughPointCloudTriangulatesLikeTheMesh) {
+  TempDir dir;
+  const rj::TriangleMesh scanned = as_scanned(fractal());
+  rj::write_mesh(scanned, dir.path / "reference.vtp");
+  rj::write_mesh(scanned, dir.path / "points.ply", rj::MeshFormat::ply_points);
+  const rj::SurfaceResult reference = measure(dir.path / "reference.vtp");
+  const rj::SurfaceResult cloud = measure(dir.path / "points.ply");
+  EXPECT_EQ(cloud.metrics.triangles, scanned.triangle_count());
+  EXPECT_EQ(cloud.metrics.vertices, scanned.vertex_count());
+  // Delaunay splits each (non-planar) grid square along either diagonal, which changes the
+  // surface inside the square: 0.3% on Z2 and 0.01% on the area for this one, against 5% on Z2
+  // when the rim's bridging triangles were left in (the profiles along the rim cross them).
+  const auto& a = cloud.metrics;
+  const auto& b = reference.metrics;
+  EXPECT_NEAR(a.profiles.z2_x / b.profiles.z2_x, 1.0, 0.01);
+  EXPECT_NEAR(a.profiles.z2_y / b.profiles.z2_y, 1.0, 0.01);
+  EXPECT_NEAR(a.profiles.rq_m / b.profiles.rq_m, 1.0, 0.01);
+  EXPECT_NEAR(a.area_m2 / b.area_m2, 1.0, 1e-3);
+}
+
 TEST(SurfaceFormats, VtpRoundTripIsExact) {
   TempDir dir;
   const rj::TriangleMesh m = fractal();

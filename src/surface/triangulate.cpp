@@ -2,67 +2,20 @@
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <Eigen/Eigenvalues>
-#include <map>
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
 namespace rj {
-namespace {
-
-// The convex hull of a scan's outline is never exactly straight in plan, so Delaunay fills
-// its notches with slivers that stand nearly on edge (a whole tooth of a profile as one
-// vertical triangle). Peel, from the boundary inwards, triangles within 0.06° of vertical:
-// a scanned joint has no such faces that are not on the hull.
-void peel_hull_slivers(TriangleMesh& mesh, const Eigen::Vector3d& normal) {
-  constexpr double min_plan_ratio = 1e-3; // |plan area| / area, the cosine of the dip
-  auto sliver = [&](size_t t) {
-    const Eigen::Vector3d av = mesh.area_vector(t);
-    return std::abs(av.dot(normal)) <= min_plan_ratio * av.norm();
-  };
-  std::vector<char> removed(mesh.triangles.size(), 0);
-  std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> edges;
-  for (uint32_t t = 0; t < mesh.triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      uint32_t a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
-      edges[{std::min(a, b), std::max(a, b)}].push_back(t);
-    }
-  auto on_boundary = [&](uint32_t t) {
-    for (int k = 0; k < 3; ++k) {
-      uint32_t a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
-      size_t live = 0;
-      for (uint32_t u : edges[{std::min(a, b), std::max(a, b)}]) live += removed[u] ? 0 : 1;
-      if (live == 1) return true;
-    }
-    return false;
-  };
-  std::vector<uint32_t> queue;
-  for (uint32_t t = 0; t < mesh.triangles.size(); ++t)
-    if (sliver(t) && on_boundary(t)) queue.push_back(t);
-  while (!queue.empty()) {
-    const uint32_t t = queue.back();
-    queue.pop_back();
-    if (removed[t]) continue;
-    removed[t] = 1;
-    for (int k = 0; k < 3; ++k) {
-      uint32_t a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
-      for (uint32_t u : edges[{std::min(a, b), std::max(a, b)}])
-        if (!removed[u] && sliver(u) && on_boundary(u)) queue.push_back(u);
-    }
-  }
-  std::vector<std::array<uint32_t, 3>> kept;
-  for (size_t t = 0; t < mesh.triangles.size(); ++t)
-    if (!removed[t]) kept.push_back(mesh.triangles[t]);
-  mesh.triangles = std::move(kept);
-}
-
-} // namespace
-
 TriangleMesh triangulate_point_cloud(const std::vector<Eigen::Vector3d>& points) {
   using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
   using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<uint32_t, Kernel>;
-  using Tds = CGAL::Triangulation_data_structure_2<VertexBase>;
+  using FaceBase = CGAL::Triangulation_face_base_with_info_2<bool, Kernel>; // info: peeled
+  using Tds = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
   using Delaunay = CGAL::Delaunay_triangulation_2<Kernel, Tds>;
 
   if (points.size() < 3)
@@ -90,12 +43,50 @@ TriangleMesh triangulate_point_cloud(const std::vector<Eigen::Vector3d>& points)
   dt.insert(plan.begin(), plan.end());
   if (dt.dimension() < 2)
     throw std::invalid_argument("the points of the scan are collinear: nothing to triangulate");
+  // The convex hull of a scan's outline is not its outline: in plan the rim zig-zags (more so
+  // the more the scan was tilted), and Delaunay bridges every notch with thin triangles that
+  // stand on edge in 3-D. Peel, from the hull inwards, triangles whose circumradius in plan
+  // exceeds 1.5 median edges (an alpha shape restricted to the rim; a grid's triangles have
+  // 0.7): interior triangles are never touched.
+  std::vector<double> lengths;
+  lengths.reserve(static_cast<size_t>(dt.number_of_faces()) * 2);
+  for (auto e = dt.finite_edges_begin(); e != dt.finite_edges_end(); ++e)
+    lengths.push_back(std::sqrt(dt.segment(*e).squared_length()));
+  std::nth_element(lengths.begin(), lengths.begin() + long(lengths.size() / 2), lengths.end());
+  const double alpha = 1.5 * lengths[lengths.size() / 2];
+  auto too_wide = [&](Delaunay::Face_handle f) {
+    const auto &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
+    const double ab = std::sqrt(CGAL::squared_distance(a, b)),
+                 bc = std::sqrt(CGAL::squared_distance(b, c)),
+                 ca = std::sqrt(CGAL::squared_distance(c, a));
+    const double area2 = std::abs(CGAL::area(a, b, c)) * 4; // 4·area
+    return !(area2 > 0) || ab * bc * ca / area2 > alpha;
+  };
+  for (auto f = dt.all_faces_begin(); f != dt.all_faces_end(); ++f) f->info() = false;
+  std::vector<Delaunay::Face_handle> rim;
+  for (auto f = dt.incident_faces(dt.infinite_vertex()), done = f;;) {
+    const auto inner = f->neighbor(f->index(dt.infinite_vertex()));
+    if (!dt.is_infinite(inner)) rim.push_back(inner);
+    if (++f == done) break;
+  }
+  while (!rim.empty()) {
+    const auto f = rim.back();
+    rim.pop_back();
+    if (f->info() || !too_wide(f)) continue;
+    f->info() = true;
+    for (int k = 0; k < 3; ++k) {
+      const auto g = f->neighbor(k);
+      if (!dt.is_infinite(g) && !g->info()) rim.push_back(g);
+    }
+  }
   TriangleMesh mesh;
   mesh.vertices = points;
   mesh.triangles.reserve(static_cast<size_t>(dt.number_of_faces()));
   for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f)
-    mesh.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
-  peel_hull_slivers(mesh, n);
+    if (!f->info())
+      mesh.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+  if (mesh.triangles.empty())
+    throw std::invalid_argument("the points of the scan leave no triangle after the rim is peeled");
   remove_unused_vertices(mesh);
   return mesh;
 }
