@@ -87,6 +87,13 @@ void Scene::validate() const {
   }
 }
 
+void Scene::add_geometry(const Scene& other) {
+  spheres.insert(spheres.end(), other.spheres.begin(), other.spheres.end());
+  discs.insert(discs.end(), other.discs.begin(), other.discs.end());
+  meshes.insert(meshes.end(), other.meshes.begin(), other.meshes.end());
+  lines.insert(lines.end(), other.lines.begin(), other.lines.end());
+}
+
 std::array<double, 6> Scene::bounds() const {
   constexpr double inf = std::numeric_limits<double>::infinity();
   std::array<double, 6> b{inf, -inf, inf, -inf, inf, -inf};

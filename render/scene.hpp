@@ -87,6 +87,9 @@ struct Scene {
   // Meshes and lines keep only the half space the plane's normal points into.
   std::optional<Plane> clip;
 
+  // Appends other's spheres, discs, meshes and lines (not its annotations or settings).
+  void add_geometry(const Scene& other);
+
   // Axis-aligned bounds {xmin, xmax, ymin, ymax, zmin, zmax} of everything, radii included.
   // Throws std::runtime_error if the scene is empty.
   std::array<double, 6> bounds() const;

@@ -42,15 +42,18 @@ const vtk::DataArray& point_array_sized(const vtk::PolyData& state, const std::s
   return *a;
 }
 
-// Per-polygon values: the cell array of that name, else the point array averaged over each
-// polygon's corners.
-std::vector<double> polygon_values(const vtk::PolyData& state, const std::string& name) {
-  const size_t first = state.verts.size() + state.lines.size();
-  const size_t n = state.polys.size();
+// Per-cell values for the cells of one kind (first = index of their first cell in the file's
+// cell order: verts, lines, polys): the cell array of that name, else the point array averaged
+// over each cell's points.
+std::vector<double> cell_values(const vtk::PolyData& state, const vtk::CellArray& cells,
+                                size_t first, const std::string& name) {
+  const size_t total = state.verts.size() + state.lines.size() + state.polys.size();
+  const size_t n = cells.size();
   if (const vtk::DataArray* c = state.find_cell_array(name)) {
-    check_size(*c, first + n, "cell", "cells");
+    check_size(*c, total, "cell", "cells");
     const std::vector<double> all = scalar_values(*c);
-    return {all.begin() + static_cast<std::ptrdiff_t>(first), all.end()};
+    return {all.begin() + static_cast<std::ptrdiff_t>(first),
+            all.begin() + static_cast<std::ptrdiff_t>(first + n)};
   }
   const vtk::DataArray* p = state.find_point_array(name);
   if (!p)
@@ -62,14 +65,27 @@ std::vector<double> polygon_values(const vtk::PolyData& state, const std::string
   std::vector<double> out(n);
   int64_t begin = 0;
   for (size_t k = 0; k < n; ++k) {
-    const int64_t end = state.polys.offsets[k];
+    const int64_t end = cells.offsets[k];
     double sum = 0.0;
     for (int64_t j = begin; j < end; ++j)
-      sum += at_points[static_cast<size_t>(state.polys.connectivity[static_cast<size_t>(j)])];
+      sum += at_points[static_cast<size_t>(cells.connectivity[static_cast<size_t>(j)])];
     out[k] = end > begin ? sum / static_cast<double>(end - begin) : NAN;
     begin = end;
   }
   return out;
+}
+
+void check_cells(const vtk::CellArray& cells, size_t points, const char* kind) {
+  int64_t begin = 0;
+  for (int64_t end : cells.offsets) {
+    if (end < begin || end > static_cast<int64_t>(cells.connectivity.size()))
+      throw std::runtime_error(std::string(kind) + " offsets do not match their connectivity");
+    begin = end;
+  }
+  for (int64_t id : cells.connectivity)
+    if (id < 0 || static_cast<size_t>(id) >= points)
+      throw std::runtime_error(std::string(kind) + " point index " + std::to_string(id) +
+                               " out of range");
 }
 
 Rgb side_colour(double side) {
@@ -95,21 +111,21 @@ Scene state_scene(const vtk::PolyData& state, const StateColouring& colouring) {
   const size_t n = state.point_count();
   const bool has_particles = n > 0 && state.find_point_array("radius_m") != nullptr;
   const bool has_polygons = state.polys.size() > 0;
-  if (!has_particles && !has_polygons)
-    throw std::runtime_error("nothing to draw: no particles (points with radius_m) and no "
+  const bool has_lines = state.lines.size() > 0;
+  if (!has_particles && !has_polygons && !has_lines)
+    throw std::runtime_error("nothing to draw: no particles (points with radius_m), lines or "
                              "polygons (the file has point arrays: " +
                              names(state.point_data) + ")");
-  if (state.polys.offsets.size() &&
-      state.polys.offsets.back() != static_cast<int64_t>(state.polys.connectivity.size()))
-    throw std::runtime_error("polygon offsets do not match their connectivity");
-  for (int64_t id : state.polys.connectivity)
-    if (id < 0 || static_cast<size_t>(id) >= n)
-      throw std::runtime_error("polygon point index " + std::to_string(id) + " out of range");
+  check_cells(state.polys, n, "polygon");
+  check_cells(state.lines, n, "line");
 
   const std::string& by = colouring.by;
   const bool mapped = by != "side" && by != "none";
-  // Values first, for both kinds, so that one range covers everything drawn.
-  std::vector<double> particle_values, mesh_values;
+  auto point = [&](size_t i) -> Vec3 {
+    return {state.points[3 * i], state.points[3 * i + 1], state.points[3 * i + 2]};
+  };
+  // Values first, for every kind, so that one range covers everything drawn.
+  std::vector<double> particle_values, mesh_values, line_cell_values;
   Scene scene;
 
   Spheres spheres;
@@ -120,7 +136,7 @@ Scene state_scene(const vtk::PolyData& state, const StateColouring& colouring) {
     spheres.radii = as_doubles(radius_array);
     spheres.centres.resize(n);
     for (size_t i = 0; i < n; ++i) {
-      spheres.centres[i] = {state.points[3 * i], state.points[3 * i + 1], state.points[3 * i + 2]};
+      spheres.centres[i] = point(i);
       if (!(spheres.radii[i] > 0.0) || !std::isfinite(spheres.radii[i]))
         throw std::runtime_error("particle " + std::to_string(i) + " has radius_m " +
                                  std::to_string(spheres.radii[i]) + " (must be positive)");
@@ -130,11 +146,30 @@ Scene state_scene(const vtk::PolyData& state, const StateColouring& colouring) {
   Mesh mesh;
   if (has_polygons) {
     mesh.points.resize(n);
-    for (size_t i = 0; i < n; ++i)
-      mesh.points[i] = {state.points[3 * i], state.points[3 * i + 1], state.points[3 * i + 2]};
+    for (size_t i = 0; i < n; ++i) mesh.points[i] = point(i);
     mesh.connectivity = state.polys.connectivity;
     mesh.offsets = state.polys.offsets;
-    if (mapped) mesh_values = polygon_values(state, by);
+    if (mapped)
+      mesh_values = cell_values(state, state.polys, state.verts.size() + state.lines.size(), by);
+  }
+  // Polylines become their segments; segment k belongs to cell line_cell[k].
+  Lines lines;
+  std::vector<size_t> line_cell;
+  if (has_lines) {
+    lines.points.resize(n);
+    for (size_t i = 0; i < n; ++i) lines.points[i] = point(i);
+    int64_t begin = 0;
+    for (size_t c = 0; c < state.lines.size(); ++c) {
+      const int64_t end = state.lines.offsets[c];
+      for (int64_t j = begin; j + 1 < end; ++j) {
+        lines.segments.push_back({state.lines.connectivity[static_cast<size_t>(j)],
+                                  state.lines.connectivity[static_cast<size_t>(j + 1)]});
+        line_cell.push_back(c);
+      }
+      begin = end;
+    }
+    lines.width_px = 2.0;
+    if (mapped) line_cell_values = cell_values(state, state.lines, state.verts.size(), by);
   }
 
   if (mapped) {
@@ -146,6 +181,7 @@ Scene state_scene(const vtk::PolyData& state, const StateColouring& colouring) {
     } else {
       std::vector<double> all = particle_values;
       all.insert(all.end(), mesh_values.begin(), mesh_values.end());
+      all.insert(all.end(), line_cell_values.begin(), line_cell_values.end());
       range = finite_range(all);
     }
     const vtk::DataArray* a = state.find_point_array(by);
@@ -156,37 +192,42 @@ Scene state_scene(const vtk::PolyData& state, const StateColouring& colouring) {
     bar.max = range.second;
     spheres.colours = map_values(particle_values, bar.map, bar.min, bar.max);
     mesh.colours = map_values(mesh_values, bar.map, bar.min, bar.max);
+    for (size_t c : line_cell)
+      lines.colours.push_back(bar.map.map(line_cell_values[c], bar.min, bar.max));
     scene.colour_bar = bar;
   } else if (by == "none") {
     spheres.colours = {kPlain};
     mesh.colours = {kPlain};
+    lines.colours = {kPlain};
   } else {
     const std::vector<double> side = scalar_values(point_array_sized(state, "side"));
     bool below = false, above = false, neither = false;
-    auto note = [&](double v) { (v < 0 ? below : v > 0 ? above : neither) = true; };
+    auto note = [&](double v) {
+      (v < 0 ? below : v > 0 ? above : neither) = true;
+      return side_colour(v);
+    };
     if (has_particles) {
       spheres.colours.resize(n);
-      for (size_t i = 0; i < n; ++i) {
-        spheres.colours[i] = side_colour(side[i]);
-        note(side[i]);
-      }
+      for (size_t i = 0; i < n; ++i) spheres.colours[i] = note(side[i]);
     }
+    // Polygons and segments take their first point's side: sides are labelled per point.
     if (has_polygons) {
-      // A polygon takes its first corner's side: surfaces are labelled per vertex.
       int64_t begin = 0;
       for (int64_t end : mesh.offsets) {
-        const double v = side[static_cast<size_t>(mesh.connectivity[static_cast<size_t>(begin)])];
-        mesh.colours.push_back(side_colour(v));
-        note(v);
+        mesh.colours.push_back(
+            note(side[static_cast<size_t>(mesh.connectivity[static_cast<size_t>(begin)])]));
         begin = end;
       }
     }
+    for (const auto& seg : lines.segments)
+      lines.colours.push_back(note(side[static_cast<size_t>(seg[0])]));
     if (below) scene.legend.push_back({"below joint", categorical(0)});
     if (above) scene.legend.push_back({"above joint", categorical(1)});
     if (neither) scene.legend.push_back({"no side", Colormap::nan_colour()});
   }
   if (has_particles) scene.spheres.push_back(std::move(spheres));
   if (has_polygons) scene.meshes.push_back(std::move(mesh));
+  if (!lines.segments.empty()) scene.lines.push_back(std::move(lines));
   scene.scale_bar = true;
   return scene;
 }

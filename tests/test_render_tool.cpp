@@ -266,6 +266,37 @@ TEST_F(RenderTool, SurfaceTrianglesTakeTheColourOfTheirCellOrMeanPointValue) {
   EXPECT_NE(bad.err.find("side"), std::string::npos) << bad.err;
 }
 
+TEST_F(RenderTool, LinesColouredByCellArrayOverAPlainContextSurface) {
+  // Two bonds 1 mm above the surface, forces 0 and 10 N, drawn over the surface given by --with.
+  rj::vtk::PolyData bonds;
+  bonds.points = {-8e-3, 3e-3, 1e-3, 8e-3, 3e-3, 1e-3, -8e-3, -3e-3, 1e-3, 8e-3, -3e-3, 1e-3};
+  bonds.lines.connectivity = {0, 1, 2, 3};
+  bonds.lines.offsets = {2, 4};
+  bonds.cell_data.push_back({"force_N", 1, std::vector<double>{0.0, 10.0}});
+  const fs::path bonds_file = dir / "bonds.vtp", surface_file = dir / "surface.vtp";
+  rj::vtk::write_vtp(bonds_file, bonds);
+  rj::vtk::write_vtp(surface_file, surface());
+  const fs::path png = dir / "bonds.png";
+  const ToolRun r =
+      run_tool(bonds_file.string() + " -o " + png.string() + " --with " + surface_file.string() +
+                   " --view top --color force_N --width 400 --height 300",
+               dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Image img = read_png(png);
+  // The surface (20 x 10 mm) sets the frame, as in the surface test.
+  const double ppm = 0.9 * 0.84 * 400 / 20e-3;
+  auto pixel = [&](double x, double y) {
+    return img.at(static_cast<int>(0.42 * 400 + x * ppm), static_cast<int>(150 - y * ppm));
+  };
+  const Colormap map = Colormap::sequential();
+  EXPECT_LE(colour_distance(pixel(0.0, 3e-3), map.at(0.0)), 3);
+  EXPECT_LE(colour_distance(pixel(0.0, -3e-3), map.at(1.0)), 3);
+  // Between the bonds: the context surface, plain grey, facing the light.
+  EXPECT_LE(colour_distance(pixel(5e-3, 0.0), Rgb{200, 200, 200}), 3);
+  // Beyond the bonds' ends but on the surface: grey, not a bond colour.
+  EXPECT_LE(colour_distance(pixel(9.3e-3, 3e-3), Rgb{200, 200, 200}), 3);
+}
+
 TEST_F(RenderTool, BadInputGivesOneErrorLineAndNoImage) {
   const fs::path png = dir / "bad.png";
   struct Case {
@@ -281,6 +312,7 @@ TEST_F(RenderTool, BadInputGivesOneErrorLineAndNoImage) {
       {state.string() + " -o " + png.string() + " --no-such-option", 2},
       {state.string(), 2},
       {state.string() + " -o " + (dir / "no_dir" / "x.png").string(), 1},
+      {state.string() + " -o " + png.string() + " --with " + (dir / "nothing.vtp").string(), 1},
   };
   for (const Case& c : cases) {
     const ToolRun r = run_tool(c.args, dir);

@@ -51,6 +51,8 @@ struct Settings {
   rj::render::StateColouring colouring;
   rj::render::Rgb background;
   bool scale_bar = true;
+  // Drawn with every frame in a plain colour, for context (the joint surface, walls, ...).
+  rj::render::Scene context;
 };
 
 rj::render::Scene load(const fs::path& path, const Settings& settings) {
@@ -59,6 +61,7 @@ rj::render::Scene load(const fs::path& path, const Settings& settings) {
     rj::render::Scene scene = rj::render::state_scene(state, settings.colouring);
     scene.background = settings.background;
     scene.scale_bar = settings.scale_bar;
+    scene.add_geometry(settings.context);
     return scene;
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(path.string() + ": " + e.what());
@@ -150,7 +153,10 @@ int body(int argc, char** argv) {
       "width", po::value<int>()->default_value(1600), "image width, pixels")(
       "height", po::value<int>()->default_value(1000),
       "image height, pixels")("background", po::value<std::string>()->default_value("black"),
-                              "black, white or #RRGGBB")("no-scale-bar", "leave out the scale bar");
+                              "black, white or #RRGGBB")("no-scale-bar", "leave out the scale bar")(
+      "with", po::value<std::vector<std::string>>()->composing(),
+      "another .vtp drawn in plain grey with every image, for context (e.g. the joint surface); "
+      "repeatable");
   po::positional_options_description positional;
   positional.add("state", 1);
   po::variables_map vm;
@@ -176,6 +182,16 @@ int body(int argc, char** argv) {
   settings.scale_bar = !vm.count("no-scale-bar");
   const fs::path output = vm["output"].as<std::string>();
   if (output.empty()) throw std::invalid_argument("--output: empty file name");
+
+  if (vm.count("with"))
+    for (const std::string& extra : vm["with"].as<std::vector<std::string>>()) {
+      const rj::vtk::PolyData data = rj::vtk::read_vtp(extra);
+      try {
+        settings.context.add_geometry(rj::render::state_scene(data, {"none", std::nullopt}));
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error(extra + ": " + e.what());
+      }
+    }
 
   const fs::path input = vm["state"].as<std::string>();
   if (fs::is_directory(input) || input.extension() == ".pvd")
