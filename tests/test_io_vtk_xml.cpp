@@ -571,6 +571,32 @@ TEST_F(VtkXml, VtkReaderReadsOurFiles) {
   }
 }
 
+TEST_F(VtkXml, VtkReaderReadsParticlesOnlyAndEmptyFiles) {
+  // The common case: vertex cells only, so Lines and Polys hold empty arrays.
+  PolyData d;
+  d.points = ramp<double>(3 * 1000, 8);
+  for (int64_t i = 0; i < 1000; ++i) {
+    d.verts.connectivity.push_back(i);
+    d.verts.offsets.push_back(i + 1);
+  }
+  d.point_data.push_back({"radius [m]", 1, ramp<float>(1000, 9)});
+  for (const PolyData& data : {d, PolyData{}}) {
+    const fs::path p = dir / "particles.vtp";
+    write_vtp(p, data);
+    vtkNew<vtkXMLPolyDataReader> r;
+    VtkErrors errors(r);
+    r->SetFileName(p.c_str());
+    r->Update();
+    EXPECT_EQ(errors.count, 0) << errors.last;
+    vtkPolyData* out = r->GetOutput();
+    EXPECT_EQ(static_cast<size_t>(out->GetNumberOfPoints()), data.point_count());
+    EXPECT_EQ(static_cast<size_t>(out->GetNumberOfVerts()), data.verts.size());
+    EXPECT_EQ(out->GetNumberOfLines() + out->GetNumberOfPolys(), 0);
+    if (!data.point_data.empty())
+      expect_vtk_array(out->GetPointData()->GetAbstractArray("radius [m]"), data.point_data[0]);
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // We read VTK's files
 
