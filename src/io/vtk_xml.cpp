@@ -977,7 +977,7 @@ std::pair<size_t, size_t> appended_run(const Source& src, uint64_t offset,
   uint64_t end = len;
   if (!src.appended_raw) {
     auto it = std::upper_bound(src.starts.begin(), src.starts.end(), offset);
-    if (it != src.starts.end()) end = *it;
+    if (it != src.starts.end()) end = std::min<uint64_t>(*it, len);
   }
   return {src.appended_begin + offset, src.appended_begin + end};
 }
