@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -25,8 +26,9 @@ struct ToolRun {
   std::string err;
 };
 
-ToolRun run_tool(const std::string& args, const fs::path& dir) {
-  const fs::path err = dir / "stderr.txt";
+ToolRun run_tool(const std::string& args, const fs::path& dir,
+                 const std::string& err_name = "stderr.txt") {
+  const fs::path err = dir / err_name;
   const std::string cmd =
       std::string(RJ_BIN_DIR) + "/rj-render " + args + " 2>" + err.string() + " >/dev/null";
   const int status = std::system(cmd.c_str());
@@ -314,8 +316,14 @@ TEST_F(RenderTool, BadInputGivesOneErrorLineAndNoImage) {
       {state.string() + " -o " + (dir / "no_dir" / "x.png").string(), 1},
       {state.string() + " -o " + png.string() + " --with " + (dir / "nothing.vtp").string(), 1},
   };
-  for (const Case& c : cases) {
-    const ToolRun r = run_tool(c.args, dir);
+  // The runs are independent; starting them together keeps the test quick.
+  std::vector<std::future<ToolRun>> runs;
+  for (size_t i = 0; i < std::size(cases); ++i)
+    runs.push_back(std::async(std::launch::async, run_tool, cases[i].args, dir,
+                              "stderr" + std::to_string(i) + ".txt"));
+  for (size_t i = 0; i < std::size(cases); ++i) {
+    const Case& c = cases[i];
+    const ToolRun r = runs[i].get();
     EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.err;
     EXPECT_EQ(lines(r.err), 1) << c.args << "\n" << r.err;
     EXPECT_EQ(r.err.rfind("rj-render: error: ", 0), 0u) << r.err;
@@ -323,6 +331,7 @@ TEST_F(RenderTool, BadInputGivesOneErrorLineAndNoImage) {
   }
   // No temporary left behind either.
   for (const auto& e : fs::directory_iterator(dir))
-    EXPECT_TRUE(e.path().filename() == "state.vtp" || e.path().filename() == "stderr.txt")
+    EXPECT_TRUE(e.path().filename() == "state.vtp" ||
+                e.path().filename().string().starts_with("stderr"))
         << e.path();
 }

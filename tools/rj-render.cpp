@@ -182,6 +182,11 @@ int body(int argc, char** argv) {
   settings.scale_bar = !vm.count("no-scale-bar");
   const fs::path output = vm["output"].as<std::string>();
   if (output.empty()) throw std::invalid_argument("--output: empty file name");
+  // Fail before the read and the render, not after them.
+  const fs::path output_dir = output.parent_path();
+  if (!output_dir.empty() && fs::exists(output_dir) && !fs::is_directory(output_dir))
+    throw std::runtime_error("cannot write " + output.string() + ": " + output_dir.string() +
+                             " is not a directory");
 
   if (vm.count("with"))
     for (const std::string& extra : vm["with"].as<std::vector<std::string>>()) {
@@ -198,6 +203,9 @@ int body(int argc, char** argv) {
     return render_sequence(input, output, settings);
   if (fs::is_directory(output))
     throw std::runtime_error("-o " + output.string() + " is a directory; give the PNG file name");
+  if (!output_dir.empty() && !fs::is_directory(output_dir))
+    throw std::runtime_error("cannot write " + output.string() + ": no directory " +
+                             output_dir.string());
   rj::render::Scene scene = load(input, settings);
   const auto bounds = scene.bounds();
   rj::render::SceneRenderer renderer(settings.width, settings.height);
