@@ -190,6 +190,7 @@ TEST(SurfaceCondition, RepairCountsAndRemovesDefects) {
   m.triangles.push_back({0, 6, static_cast<uint32_t>(m.vertices.size() - 1)});
   d = rj::repair_mesh(m);
   EXPECT_EQ(d.non_manifold_edges, 1u);
+  EXPECT_EQ(d.holes, 0u); // the fin's free edges are an open chain, not a loop
   EXPECT_EQ(d.duplicate_removed + d.degenerate_removed, 0u);
 }
 

@@ -154,6 +154,34 @@ TEST_F(ImportTool, ImplausibleExtentIsWarned) {
   EXPECT_NE(small.err.find("implausible"), std::string::npos) << small.err;
 }
 
+TEST_F(ImportTool, RepairedDefectsAreWarnedWithCounts) {
+  // A 4 x 4 mm grid of 1 mm squares (vertex (i, j) is number 5 i + j + 1), the square at
+  // (1, 1) left out (a hole), one face repeated, one with collinear corners, and a fin
+  // standing on the interior edge between vertices 17 and 18 (an edge of three triangles).
+  std::ostringstream obj;
+  for (int i = 0; i <= 4; ++i)
+    for (int j = 0; j <= 4; ++j) obj << "v " << i << ' ' << j << " 0\n";
+  obj << "v 3 1.5 1\n";
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) {
+      if (i == 1 && j == 1) continue;
+      const int a = 5 * i + j + 1, b = 5 * (i + 1) + j + 1;
+      obj << "f " << a << ' ' << b << ' ' << b + 1 << "\nf " << a << ' ' << b + 1 << ' ' << a + 1
+          << '\n';
+    }
+  obj << "f 1 6 7\nf 1 2 3\nf 17 18 26\n";
+  write("defects.obj", obj.str());
+  const ToolRun r = run("defects.obj --units cm --sampling 1mm --report r.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* warning :
+       {"1 degenerate (zero-area) triangles removed", "1 duplicate triangles removed",
+        "1 non-manifold edges", "1 holes in the surface"})
+    EXPECT_NE(r.err.find(warning), std::string::npos) << warning << "\n" << r.err;
+  const nlohmann::json j = report();
+  EXPECT_EQ(j["defects"]["holes"], 1);
+  EXPECT_EQ(j["defects"]["non_manifold_edges"], 1);
+}
+
 TEST_F(ImportTool, BadInputsGiveOneClearLineAndNoOutput) {
   write("empty.stl", "");
   write("junk.stl", "this is not a mesh at all\n");

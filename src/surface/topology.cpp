@@ -65,8 +65,10 @@ MeshDefects repair_mesh(TriangleMesh& mesh) {
     pieces.join(t[1], t[2]);
   }
   std::sort(edges.begin(), edges.end());
+  // A hole is a closed loop of boundary edges; the free edges of a fin standing on an inner
+  // edge form an open chain and are not one.
   DisjointSets loops(mesh.vertices.size());
-  std::vector<char> on_boundary(mesh.vertices.size(), 0);
+  std::vector<uint32_t> boundary_degree(mesh.vertices.size(), 0);
   for (size_t i = 0; i < edges.size();) {
     size_t j = i;
     while (j < edges.size() && edges[j] == edges[i]) ++j;
@@ -76,15 +78,19 @@ MeshDefects repair_mesh(TriangleMesh& mesh) {
       const auto a = static_cast<uint32_t>(edges[i] >> 32),
                  b = static_cast<uint32_t>(edges[i] & 0xffffffffu);
       loops.join(a, b);
-      on_boundary[a] = on_boundary[b] = 1;
+      ++boundary_degree[a];
+      ++boundary_degree[b];
     } else if (uses > 2) {
       ++d.non_manifold_edges;
     }
     i = j;
   }
+  std::vector<char> open_chain(mesh.vertices.size(), 0);
+  for (uint32_t v = 0; v < mesh.vertices.size(); ++v)
+    if (boundary_degree[v] % 2) open_chain[loops.find(v)] = 1;
   size_t loop_count = 0;
   for (uint32_t v = 0; v < mesh.vertices.size(); ++v) {
-    if (on_boundary[v] && loops.find(v) == v) ++loop_count;
+    if (boundary_degree[v] && loops.find(v) == v && !open_chain[v]) ++loop_count;
     if (pieces.find(v) == v) ++d.pieces;
   }
   d.holes = loop_count > d.pieces ? loop_count - d.pieces : 0;
