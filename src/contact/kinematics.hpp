@@ -9,13 +9,13 @@ namespace rj {
 
 struct ContactKinematics {
   Vec3 normal;      // unit, from body i to body j
-  Vec3 normal_old;  // the normal one step earlier (the contact plane's previous orientation)
+  Vec3 turn;        // rotation of the contact plane over the step (rad): the turn of the
+                    // normal plus the pair's mean spin about it
   double gap;       // distance between surfaces: negative when they overlap (m)
   Vec3 point;       // contact point, mid-way across the gap or overlap (m)
   Vec3 arm_i, arm_j; // from each centre to the contact point (m)
   Vec3 velocity;    // velocity of j relative to i at the contact point (m/s)
   Vec3 spin;        // angular velocity of j relative to i (rad/s)
-  double mean_spin_normal; // mean angular velocity of the pair about the normal (rad/s)
 
   double overlap() const { return -gap; }
   // Relative displacement increments over the step dt.
@@ -23,10 +23,8 @@ struct ContactKinematics {
   Vec3 shear_increment(double dt) const {
     return (velocity - velocity.dot(normal) * normal) * dt;
   }
-  // Carries a vector stored in the old contact plane into the new one: the rigid rotation
-  // that turns normal_old into normal, plus the pair's mean spin about the normal.
-  Vec3 rotate_with_plane(const Vec3& a, double dt) const {
-    const Vec3 turn = normal_old.cross(normal) + mean_spin_normal * dt * normal;
+  // Carries a vector stored in the old contact plane into the new one.
+  Vec3 rotate_with_plane(const Vec3& a) const {
     Vec3 b = a + turn.cross(a);
     b -= b.dot(normal) * normal;
     return b;
@@ -41,17 +39,15 @@ inline ContactKinematics sphere_kinematics(const Vec3& xi, double ri, const Vec3
   const Vec3 d = xj - xi;
   const double dist = d.norm();
   k.normal = d / dist;
-  // Positions moved by the current velocities during the last step, so the previous
-  // centre line is recovered exactly without storing it.
-  const Vec3 d_old = d - (vj - vi) * dt;
-  k.normal_old = d_old / d_old.norm();
   k.gap = dist - ri - rj;
   k.arm_i = (ri + 0.5 * k.gap) * k.normal;
   k.point = xi + k.arm_i;
   k.arm_j = k.point - xj;
   k.velocity = (vj + wj.cross(k.arm_j)) - (vi + wi.cross(k.arm_i));
   k.spin = wj - wi;
-  k.mean_spin_normal = 0.5 * (wi + wj).dot(k.normal);
+  // The centres moved by the current velocities during the last step, so the normal turned
+  // by n x (vj - vi) dt / d (first order), without storing the old normal.
+  k.turn = (k.normal.cross(vj - vi) / dist + 0.5 * (wi + wj).dot(k.normal) * k.normal) * dt;
   return k;
 }
 

@@ -33,7 +33,7 @@ struct LinearContact {
       return Vec3::Zero();
     }
     const double fn = kn * overlap;
-    shear_force = k.rotate_with_plane(shear_force, dt) - ks * k.shear_increment(dt);
+    shear_force = k.rotate_with_plane(shear_force) - ks * k.shear_increment(dt);
     const double limit = friction * fn;
     const double fs = shear_force.norm();
     if (fs > limit) shear_force *= (fs > 0.0 ? limit / fs : 0.0);

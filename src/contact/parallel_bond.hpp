@@ -73,8 +73,8 @@ struct ParallelBond {
   // and the returned load is zero.
   Load update(const ContactKinematics& k, const BondSection& s, const ParallelBondProperties& p,
               double dt) {
-    shear_force = k.rotate_with_plane(shear_force, dt);
-    bending_moment = k.rotate_with_plane(bending_moment, dt);
+    shear_force = k.rotate_with_plane(shear_force);
+    bending_moment = k.rotate_with_plane(bending_moment);
     normal_force += s.kn * s.area * k.normal_increment(dt);
     shear_force -= s.ks * s.area * k.shear_increment(dt);
     const Vec3 dtheta = k.spin * dt;

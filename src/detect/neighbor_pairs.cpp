@@ -68,10 +68,31 @@ std::vector<IndexPair> brute_force_pairs(const std::vector<Vec3>& x, const std::
   return pairs;
 }
 
-std::vector<uint32_t> spatial_order(const std::vector<Vec3>& x, double cell) {
-  if (x.empty()) return {};
+SpatialOrder spatial_order(const std::vector<Vec3>& x, double cell) {
+  SpatialOrder out;
+  out.layer_begin.push_back(0);
+  if (x.empty()) return out;
   const CellGrid grid = CellGrid::build(x, cell);
-  return grid.members;
+  int a0 = 0;
+  for (int d = 1; d < 3; ++d)
+    if (grid.dims[d] > grid.dims[a0]) a0 = d;
+  const int a1 = (a0 + 1) % 3, a2 = (a0 + 2) % 3;
+  std::vector<std::pair<int64_t, uint32_t>> keyed(x.size());
+  std::vector<int64_t> layer(x.size());
+  for (uint32_t k = 0; k < x.size(); ++k) {
+    const auto c = grid.coords(x[k]);
+    layer[k] = c[a0];
+    keyed[k] = {(c[a0] * grid.dims[a1] + c[a1]) * grid.dims[a2] + c[a2], k};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  out.order.resize(x.size());
+  for (size_t k = 0; k < x.size(); ++k) {
+    out.order[k] = keyed[k].second;
+    if (k > 0 && layer[keyed[k].second] != layer[keyed[k - 1].second])
+      out.layer_begin.push_back(static_cast<uint32_t>(k));
+  }
+  out.layer_begin.push_back(static_cast<uint32_t>(x.size()));
+  return out;
 }
 
 } // namespace rj

@@ -19,8 +19,13 @@ std::vector<IndexPair> neighbor_pairs(const std::vector<Vec3>& x, const std::vec
 std::vector<IndexPair> brute_force_pairs(const std::vector<Vec3>& x, const std::vector<double>& r,
                                          double skin);
 
-// A permutation that puts particles in cell order (cells in z, y, x-major order, particles by
-// their current index within a cell): neighbours end up close in memory.
-std::vector<uint32_t> spatial_order(const std::vector<Vec3>& x, double cell);
+// Particles in cell order, the longest axis of the box outermost: neighbours end up close in
+// memory, and the array splits into layers one cell thick across the longest axis. A pair
+// closer than a cell joins particles of the same or of adjacent layers.
+struct SpatialOrder {
+  std::vector<uint32_t> order;       // new index k holds old particle order[k]
+  std::vector<uint32_t> layer_begin; // particles of layer l: [layer_begin[l], layer_begin[l+1])
+};
+SpatialOrder spatial_order(const std::vector<Vec3>& x, double cell);
 
 } // namespace rj

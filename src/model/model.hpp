@@ -34,17 +34,22 @@ struct AppliedLoad {
   Vec3 moment = Vec3::Zero();
 };
 
-// The neighbour structures: rebuilt from positions when a particle has moved more than half
-// the skin since the last build. Pairs are grouped by colour: within a colour no particle
-// appears twice, so a colour's pairs add their forces to the particles in parallel without
-// conflict, and every particle sums its forces in the same order whatever the thread count.
+// The neighbour structures: rebuilt from positions when a particle or a wall has moved more
+// than half the skin since the last build.
+//
+// Forces are added straight into the particles, without atomics and in an order that does
+// not depend on the thread count: particles are split into blocks of consecutive indices
+// (layers of cells after a spatial reordering) and pairs, sorted by (i, j), are grouped by
+// the block of i. A block's pairs touch only its own and the next block's particles, so even
+// blocks run in parallel, then odd blocks; the few pairs that reach further run serially.
 struct Interactions {
-  std::vector<Pair> pairs;
+  std::vector<Pair> pairs;               // by block of i, then (i, j); leftovers last
   std::vector<LinearContact> contacts;   // one per pair
-  std::vector<uint32_t> color_begin;     // pairs of colour c: [color_begin[c], color_begin[c+1])
-  std::vector<WallContact> wall_contacts;
-  std::vector<uint32_t> wall_rank_begin; // same grouping for wall contacts (rank per particle)
-  std::vector<Vec3> wall_point_at_build; // each wall's point at the last build
+  std::vector<uint32_t> block_begin;     // particles of block b: [block_begin[b], block_begin[b+1])
+  std::vector<uint32_t> block_pairs;     // pairs of block b: [block_pairs[b], block_pairs[b+1]);
+                                         // pairs from block_pairs.back() on are the leftovers
+  std::vector<WallContact> wall_contacts; // sorted by particle
+  std::vector<Vec3> wall_point_at_build;  // each wall's point at the last build
   bool built = false;
 };
 

@@ -1,7 +1,6 @@
 #include "solve/neighbors.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -12,102 +11,62 @@
 namespace rj {
 namespace {
 
-// Histories are keyed by particle ids, which survive reordering; the stored force is the
-// one on the particle with the larger id.
-struct PairHistory {
-  uint64_t key;
-  Vec3 shear_force;
-};
-
 uint64_t id_key(uint32_t a, uint32_t b) {
   return (static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
 }
 
-std::vector<PairHistory> save_pair_histories(const Model& m) {
-  std::vector<PairHistory> h;
-  const Interactions& in = m.interactions;
-  const auto& id = m.particles.id;
-  for (size_t k = 0; k < in.pairs.size(); ++k) {
-    const Vec3& fs = in.contacts[k].shear_force;
-    if (fs.isZero(0.0)) continue;
-    const uint32_t a = id[in.pairs[k].i], b = id[in.pairs[k].j];
-    h.push_back({id_key(a, b), b > a ? fs : Vec3(-fs)});
-  }
-  std::sort(h.begin(), h.end(), [](const auto& x, const auto& y) { return x.key < y.key; });
-  return h;
+const ContactHistory* find_history(const std::vector<ContactHistory>& h, uint64_t key) {
+  auto it = std::lower_bound(h.begin(), h.end(), key,
+                             [](const ContactHistory& x, uint64_t k) { return x.key < k; });
+  return it != h.end() && it->key == key ? &*it : nullptr;
 }
 
-struct WallHistory {
-  uint64_t key; // particle id, wall
-  Vec3 shear_force;
-};
-
-std::vector<WallHistory> save_wall_histories(const Model& m) {
-  std::vector<WallHistory> h;
-  for (const WallContact& w : m.interactions.wall_contacts) {
-    if (w.contact.shear_force.isZero(0.0)) continue;
-    h.push_back({(static_cast<uint64_t>(m.particles.id[w.particle]) << 32) | w.wall,
-                 w.contact.shear_force});
-  }
+void sort_histories(std::vector<ContactHistory>& h) {
   std::sort(h.begin(), h.end(), [](const auto& x, const auto& y) { return x.key < y.key; });
-  return h;
 }
 
 void reorder_particles(Model& m, double cell) {
   Particles& p = m.particles;
-  const std::vector<uint32_t> order = spatial_order(p.x, cell);
-  std::vector<uint32_t> new_index(order.size());
-  for (uint32_t k = 0; k < order.size(); ++k) new_index[order[k]] = k;
-  p.permute(order);
+  const SpatialOrder sorted = spatial_order(p.x, cell);
+  std::vector<uint32_t> new_index(sorted.order.size());
+  for (uint32_t k = 0; k < sorted.order.size(); ++k) new_index[sorted.order[k]] = k;
+  p.permute(sorted.order);
   for (ParallelBond& b : m.bonds) {
     b.i = new_index[b.i];
     b.j = new_index[b.j];
     if (b.i > b.j) b.swap_ends();
   }
   for (AppliedLoad& l : m.loads) l.particle = new_index[l.particle];
+  m.interactions.block_begin = sorted.layer_begin;
 }
 
-// Greedy edge colouring in pair order: each pair takes the lowest colour free at both ends.
-// Colour 63 collects what does not fit in 63 colours and is run by one thread.
-std::vector<uint8_t> color_pairs(const std::vector<Pair>& pairs, size_t particles) {
-  constexpr int serial_color = 63;
-  std::vector<uint64_t> used(particles, 0);
-  std::vector<uint8_t> color(pairs.size());
-  for (size_t k = 0; k < pairs.size(); ++k) {
-    const uint64_t busy = used[pairs[k].i] | used[pairs[k].j] | (uint64_t{1} << serial_color);
-    const int c = busy == ~uint64_t{0} ? serial_color : std::countr_one(busy);
-    color[k] = static_cast<uint8_t>(c);
-    if (c != serial_color) {
-      used[pairs[k].i] |= uint64_t{1} << c;
-      used[pairs[k].j] |= uint64_t{1} << c;
-    }
-  }
-  return color;
+// Blocks of consecutive indices when the particles are not in layers.
+std::vector<uint32_t> fixed_blocks(size_t n) {
+  constexpr size_t block = 2048;
+  std::vector<uint32_t> b;
+  for (size_t k = 0; k < n; k += block) b.push_back(static_cast<uint32_t>(k));
+  b.push_back(static_cast<uint32_t>(n));
+  return b;
 }
 
-} // namespace
-
-double default_skin(const Particles& p) {
-  if (p.size() == 0) return 0.0;
-  return 0.2 * *std::min_element(p.r.begin(), p.r.end());
+bool valid_blocks(const std::vector<uint32_t>& b, size_t n) {
+  if (b.size() < 2 || b.front() != 0 || b.back() != n) return false;
+  for (size_t k = 1; k < b.size(); ++k)
+    if (b[k] < b[k - 1]) return false;
+  return true;
 }
 
-void rebuild_neighbors(Model& m, bool reorder_now) {
+// The pair list (near pairs at the last build's positions, and every bond), grouped by
+// blocks, and the wall contacts at the last build's wall positions; histories applied.
+void build_lists(Model& m, const std::vector<ContactHistory>& pair_hist,
+                 const std::vector<ContactHistory>& wall_hist) {
   Particles& p = m.particles;
   Interactions& in = m.interactions;
-  const std::vector<PairHistory> pair_hist = save_pair_histories(m);
-  const std::vector<WallHistory> wall_hist = save_wall_histories(m);
-  if (m.skin <= 0.0) m.skin = default_skin(p);
   const double skin = m.skin;
-  if (p.size() > 0 && reorder_now && m.reorder) {
-    const double rmax = *std::max_element(p.r.begin(), p.r.end());
-    reorder_particles(m, 2.0 * rmax + skin);
-  }
-  p.x_ref = p.x;
 
   // Pairs: every near pair, and every bond whatever the distance (so a bond is always
   // computed, and broken bonds keep the pair set a function of the bond list alone).
-  std::vector<IndexPair> near = neighbor_pairs(p.x, p.r, skin);
+  std::vector<IndexPair> near = neighbor_pairs(p.x_ref, p.r, skin);
   std::vector<std::pair<IndexPair, int32_t>> bonded(m.bonds.size());
   for (size_t b = 0; b < m.bonds.size(); ++b) {
     if (m.bonds[b].i > m.bonds[b].j) m.bonds[b].swap_ends();
@@ -131,61 +90,104 @@ void rebuild_neighbors(Model& m, bool reorder_now) {
     }
   }
 
-  // Colour, then order by colour (stable, so (i, j) order holds within a colour).
-  const std::vector<uint8_t> color = color_pairs(merged, p.size());
-  std::vector<uint32_t> start(65, 0);
-  for (uint8_t c : color) ++start[c + 1];
-  for (int c = 0; c < 64; ++c) start[c + 1] += start[c];
+  // Group pairs by the block of i; pairs reaching beyond the next block go last.
+  if (!valid_blocks(in.block_begin, p.size())) in.block_begin = fixed_blocks(p.size());
+  const size_t blocks = in.block_begin.size() - 1;
+  std::vector<uint32_t> block_of(p.size());
+  for (size_t blk = 0; blk < blocks; ++blk)
+    for (uint32_t k = in.block_begin[blk]; k < in.block_begin[blk + 1]; ++k) block_of[k] = blk;
+  std::vector<uint32_t> start(blocks + 2, 0); // group `blocks` holds the leftovers
+  std::vector<uint32_t> group(merged.size());
+  for (size_t k = 0; k < merged.size(); ++k) {
+    const uint32_t bi = block_of[merged[k].i], bj = block_of[merged[k].j];
+    group[k] = bj - bi <= 1 ? bi : static_cast<uint32_t>(blocks);
+    ++start[group[k] + 1];
+  }
+  for (size_t blk = 0; blk <= blocks; ++blk) start[blk + 1] += start[blk];
   in.pairs.assign(merged.size(), Pair{});
   in.contacts.assign(merged.size(), LinearContact{});
   std::vector<uint32_t> fill(start.begin(), start.end() - 1);
   for (size_t k = 0; k < merged.size(); ++k) {
-    const uint32_t slot = fill[color[k]]++;
+    const uint32_t slot = fill[group[k]]++;
     in.pairs[slot] = merged[k];
-    if (!pair_hist.empty()) {
-      const uint32_t ia = p.id[merged[k].i], ib = p.id[merged[k].j];
-      const uint64_t key = id_key(ia, ib);
-      auto it = std::lower_bound(pair_hist.begin(), pair_hist.end(), key,
-                                 [](const PairHistory& h, uint64_t k2) { return h.key < k2; });
-      if (it != pair_hist.end() && it->key == key)
-        in.contacts[slot].shear_force = ib > ia ? it->shear_force : Vec3(-it->shear_force);
-    }
+    const uint32_t ia = p.id[merged[k].i], ib = p.id[merged[k].j];
+    if (const ContactHistory* h = find_history(pair_hist, id_key(ia, ib)))
+      in.contacts[slot].shear_force = ib > ia ? h->shear_force : Vec3(-h->shear_force);
   }
-  in.color_begin = start;
+  start.pop_back();
+  in.block_pairs = start;
 
-  // Wall contacts: particles within the skin of a wall, ranked per particle for colouring.
-  std::vector<WallContact> wc;
+  // Wall contacts: particles within the skin of a wall, in particle order.
+  in.wall_contacts.clear();
   for (uint32_t k = 0; k < p.size(); ++k) {
     for (uint32_t w = 0; w < m.walls.size(); ++w) {
-      const Wall& wall = m.walls[w];
-      const double d = wall.distance(p.x[k]);
-      if (d < p.r[k] + skin && d > -p.r[k] && wall.covers(p.x[k], p.r[k] + skin)) {
+      Wall wall = m.walls[w];
+      wall.point = in.wall_point_at_build[w];
+      const double d = wall.distance(p.x_ref[k]);
+      if (d < p.r[k] + skin && d > -p.r[k] && wall.covers(p.x_ref[k], p.r[k] + skin)) {
         WallContact c{k, w, LinearContact{}, Vec3::Zero(), 0.0};
-        const uint64_t key = (static_cast<uint64_t>(p.id[k]) << 32) | w;
-        auto it = std::lower_bound(wall_hist.begin(), wall_hist.end(), key,
-                                   [](const WallHistory& h, uint64_t k2) { return h.key < k2; });
-        if (it != wall_hist.end() && it->key == key) c.contact.shear_force = it->shear_force;
-        wc.push_back(c);
+        if (const ContactHistory* h =
+                find_history(wall_hist, (static_cast<uint64_t>(p.id[k]) << 32) | w))
+          c.contact.shear_force = h->shear_force;
+        in.wall_contacts.push_back(c);
       }
     }
   }
-  std::vector<uint32_t> rank(wc.size(), 0);
-  uint32_t max_rank = 0;
-  for (size_t k = 1; k < wc.size(); ++k) {
-    if (wc[k].particle == wc[k - 1].particle) rank[k] = rank[k - 1] + 1;
-    max_rank = std::max(max_rank, rank[k]);
-  }
-  in.wall_rank_begin.assign(wc.empty() ? 1 : max_rank + 2, 0);
-  for (uint32_t r : rank) ++in.wall_rank_begin[r + 1];
-  for (size_t r = 1; r < in.wall_rank_begin.size(); ++r)
-    in.wall_rank_begin[r] += in.wall_rank_begin[r - 1];
-  in.wall_contacts.assign(wc.size(), WallContact{});
-  std::vector<uint32_t> wfill(in.wall_rank_begin.begin(), in.wall_rank_begin.end() - 1);
-  for (size_t k = 0; k < wc.size(); ++k) in.wall_contacts[wfill[rank[k]]++] = wc[k];
+  in.built = true;
+}
 
+} // namespace
+
+std::vector<ContactHistory> pair_histories(const Model& m) {
+  std::vector<ContactHistory> h;
+  const Interactions& in = m.interactions;
+  const auto& id = m.particles.id;
+  for (size_t k = 0; k < in.pairs.size(); ++k) {
+    const Vec3& fs = in.contacts[k].shear_force;
+    if (fs.isZero(0.0)) continue;
+    const uint32_t a = id[in.pairs[k].i], b = id[in.pairs[k].j];
+    h.push_back({id_key(a, b), b > a ? fs : Vec3(-fs)});
+  }
+  sort_histories(h);
+  return h;
+}
+
+std::vector<ContactHistory> wall_histories(const Model& m) {
+  std::vector<ContactHistory> h;
+  for (const WallContact& w : m.interactions.wall_contacts) {
+    if (w.contact.shear_force.isZero(0.0)) continue;
+    h.push_back({(static_cast<uint64_t>(m.particles.id[w.particle]) << 32) | w.wall,
+                 w.contact.shear_force});
+  }
+  sort_histories(h);
+  return h;
+}
+
+double default_skin(const Particles& p) {
+  if (p.size() == 0) return 0.0;
+  return 0.2 * *std::min_element(p.r.begin(), p.r.end());
+}
+
+void rebuild_neighbors(Model& m, bool reorder_now) {
+  Particles& p = m.particles;
+  Interactions& in = m.interactions;
+  // Histories of a stale list whose indices no longer match the particles are dropped.
+  const bool lists_match = in.built || in.pairs.empty() ||
+                           std::all_of(in.pairs.begin(), in.pairs.end(), [&](const Pair& q) {
+                             return q.j < p.size();
+                           });
+  const std::vector<ContactHistory> pair_hist = lists_match ? pair_histories(m) : std::vector<ContactHistory>{};
+  const std::vector<ContactHistory> wall_hist = lists_match ? wall_histories(m) : std::vector<ContactHistory>{};
+  if (m.skin <= 0.0) m.skin = default_skin(p);
+  if (p.size() > 0 && reorder_now && m.reorder) {
+    const double rmax = *std::max_element(p.r.begin(), p.r.end());
+    reorder_particles(m, 2.0 * rmax + m.skin);
+  }
+  p.x_ref = p.x;
   in.wall_point_at_build.clear();
   for (const Wall& w : m.walls) in.wall_point_at_build.push_back(w.point);
-  in.built = true;
+  build_lists(m, pair_hist, wall_hist);
+
   m.last_build_step = m.step;
   m.critical_dt = critical_timestep(m);
   if (m.auto_timestep) {
@@ -196,6 +198,16 @@ void rebuild_neighbors(Model& m, bool reorder_now) {
         << " s (new contacts stiffened the model): use a smaller or the automatic step";
     throw std::runtime_error(msg.str());
   }
+}
+
+void restore_neighbors(Model& m, const std::vector<ContactHistory>& pairs,
+                       const std::vector<ContactHistory>& walls) {
+  if (m.interactions.wall_point_at_build.size() != m.walls.size())
+    throw std::runtime_error("state: the wall positions of the last neighbour build are missing");
+  std::vector<ContactHistory> p = pairs, w = walls;
+  sort_histories(p);
+  sort_histories(w);
+  build_lists(m, p, w);
 }
 
 bool update_neighbors(Model& m) {

@@ -1,0 +1,87 @@
+#include "procedure/benchmark.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <omp.h>
+
+#include "procedure/bonding.hpp"
+#include "solve/cycle.hpp"
+#include "solve/neighbors.hpp"
+
+namespace rj {
+
+Material benchmark_material() {
+  Material m;
+  m.density = 2650.0;
+  m.contact.modulus = 50e9;
+  m.contact.stiffness_ratio = 2.5;
+  m.contact.friction = 0.0;
+  m.bond.radius_multiplier = 1.0;
+  m.bond.modulus = 50e9;
+  m.bond.stiffness_ratio = 2.5;
+  m.bond.tensile_mean = 150e6;
+  m.bond.tensile_std = 30e6;
+  m.bond.shear_mean = 150e6;
+  m.bond.shear_std = 30e6;
+  m.damping = 0.7;
+  return m;
+}
+
+BenchmarkResult run_benchmark(const BenchmarkSpec& spec, const Progress& progress) {
+  if (spec.threads > 0) omp_set_num_threads(spec.threads);
+  BenchmarkResult out;
+  out.threads = omp_get_max_threads();
+  const auto t0 = std::chrono::steady_clock::now();
+
+  BoxPacking pack;
+  pack.rmin = 1e-3;
+  pack.ratio = spec.ratio;
+  pack.seed = spec.seed;
+  const double porosity = pack.porosity;
+  const double rmax = pack.rmin * pack.ratio;
+  const double edge =
+      std::cbrt(static_cast<double>(spec.particles) * mean_sphere_volume(pack.rmin, rmax) /
+                (1.0 - porosity));
+  pack.size = Vec3(edge, edge, 2.0 * edge) / std::cbrt(2.0);
+  Model m = pack_box(benchmark_material(), pack, nullptr, progress);
+  install_bonds(m, spec.bond_gap * pack.rmin);
+  // Unconfined: only the platens (z- and z+) stay, moving towards each other.
+  std::vector<Wall> platens;
+  for (const Wall& w : m.walls)
+    if (w.name == "z-" || w.name == "z+") platens.push_back(w);
+  m.walls = platens;
+  rebuild_neighbors(m, true);
+  const double height = m.walls[1].point.z() - m.walls[0].point.z();
+  // Quasi-static: an axial strain of 1e-7 per step at each platen.
+  const double speed = 0.5e-7 * height / m.dt;
+  m.walls[0].velocity = Vec3(0, 0, speed);
+  m.walls[1].velocity = Vec3(0, 0, -speed);
+  const auto t1 = std::chrono::steady_clock::now();
+  out.genesis_s = std::chrono::duration<double>(t1 - t0).count();
+  if (progress) progress("genesis done; timing the compression");
+
+  int64_t builds = 0;
+  const int64_t first_build = m.last_build_step;
+  for (int64_t s = 0; s < spec.steps; ++s) {
+    const int64_t before = m.last_build_step;
+    step(m);
+    builds += m.last_build_step != before ? 1 : 0;
+  }
+  (void)first_build;
+  const auto t2 = std::chrono::steady_clock::now();
+  out.wall_s = std::chrono::duration<double>(t2 - t1).count();
+  out.particles = m.particles.size();
+  out.steps = spec.steps;
+  out.particle_steps_per_s = static_cast<double>(out.particles) * spec.steps / out.wall_s;
+  size_t intact = 0;
+  for (const ParallelBond& b : m.bonds) intact += b.intact() ? 1 : 0;
+  out.bonds_per_particle = static_cast<double>(m.bonds.size()) / out.particles;
+  out.coordination = 2.0 * intact / out.particles;
+  out.pairs_per_particle = static_cast<double>(m.interactions.pairs.size()) / out.particles;
+  out.cracks = m.cracks.size();
+  out.axial_stress_pa = m.walls[1].normal_stress();
+  out.neighbor_builds = builds;
+  return out;
+}
+
+} // namespace rj

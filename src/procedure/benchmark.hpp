@@ -1,0 +1,39 @@
+#pragma once
+// The engine benchmark: a bonded dense random packing compressed uniaxially between platens.
+#include <cstdint>
+#include <string>
+
+#include "procedure/pack.hpp"
+
+namespace rj {
+
+struct BenchmarkSpec {
+  size_t particles = 20000;
+  int64_t steps = 2000;
+  int threads = 0; // 0: OpenMP's default
+  double ratio = 1.66;
+  double bond_gap = 0.3; // bonding gap tolerance, as a fraction of rmin
+  uint64_t seed = 1;
+};
+
+struct BenchmarkResult {
+  size_t particles = 0;
+  double bonds_per_particle = 0.0; // bonds / particles
+  double coordination = 0.0;       // 2 bonds / particles
+  double pairs_per_particle = 0.0;
+  int64_t steps = 0;
+  int threads = 0;
+  double genesis_s = 0.0;
+  double wall_s = 0.0;             // the timed compression loop only
+  double particle_steps_per_s = 0.0;
+  size_t cracks = 0;
+  double axial_stress_pa = 0.0;    // on the top platen at the end
+  int64_t neighbor_builds = 0;
+};
+
+BenchmarkResult run_benchmark(const BenchmarkSpec& spec, const Progress& progress = {});
+
+// A typical granite-like micro-property set for the benchmark and demos.
+Material benchmark_material();
+
+} // namespace rj

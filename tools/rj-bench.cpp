@@ -1,0 +1,56 @@
+// rj-bench: times the solver on a bonded dense packing under uniaxial compression and prints
+// one JSON line.
+#include <cstdio>
+#include <iostream>
+#include <sys/resource.h>
+
+#include "common/cli.hpp"
+#include "procedure/benchmark.hpp"
+
+int main(int argc, char** argv) {
+  return rj::cli::run("rj-bench", [&] {
+    namespace po = rj::cli::po;
+    po::options_description opts("rj-bench options");
+    opts.add_options()("particles", po::value<size_t>()->default_value(20000),
+                       "number of particles in the packing (about; floaters are removed)")(
+        "steps", po::value<long>()->default_value(2000), "timed compression steps")(
+        "threads", po::value<int>()->default_value(0), "OpenMP threads (0: OMP_NUM_THREADS or all cores)")(
+        "bond-gap", po::value<double>()->default_value(0.3),
+        "bonding gap tolerance as a fraction of the smallest radius (sets the coordination)")(
+        "seed", po::value<unsigned long>()->default_value(1), "random seed of the packing")(
+        "quiet,q", "no progress on stderr");
+    po::variables_map vm;
+    if (!rj::cli::parse(argc, argv, "rj-bench",
+                        "rj-bench [--particles N] [--steps S] [--threads T]\n"
+                        "Builds a bonded random dense packing (radius ratio 1.66), compresses it "
+                        "uniaxially for S steps and prints one JSON line; genesis is not timed.",
+                        opts, nullptr, vm))
+      return 0;
+    rj::BenchmarkSpec spec;
+    spec.particles = vm["particles"].as<size_t>();
+    spec.steps = vm["steps"].as<long>();
+    spec.threads = vm["threads"].as<int>();
+    spec.bond_gap = vm["bond-gap"].as<double>();
+    spec.seed = vm["seed"].as<unsigned long>();
+    if (spec.particles < 100) throw std::invalid_argument("--particles must be at least 100");
+    if (spec.steps < 1) throw std::invalid_argument("--steps must be at least 1");
+    if (spec.threads < 0) throw std::invalid_argument("--threads must not be negative");
+    const bool quiet = vm.count("quiet") > 0;
+    const rj::BenchmarkResult r = rj::run_benchmark(spec, [&](const std::string& s) {
+      if (!quiet) rj::cli::info("rj-bench", s);
+    });
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    const long rss = usage.ru_maxrss * 1024L;
+    std::printf("{\"particles\": %zu, \"bonds_per_particle\": %.4f, \"coordination\": %.3f, "
+                "\"pairs_per_particle\": %.3f, \"steps\": %ld, \"threads\": %d, \"genesis_s\": %.3f, "
+                "\"wall_s\": %.4f, \"particle_steps_per_s\": %.4g, \"peak_rss_bytes\": %ld, "
+                "\"bytes_per_particle\": %.1f, \"neighbor_builds\": %ld, \"cracks\": %zu, "
+                "\"axial_stress_pa\": %.5g}\n",
+                r.particles, r.bonds_per_particle, r.coordination, r.pairs_per_particle,
+                static_cast<long>(r.steps), r.threads, r.genesis_s, r.wall_s,
+                r.particle_steps_per_s, rss, static_cast<double>(rss) / r.particles,
+                static_cast<long>(r.neighbor_builds), r.cracks, r.axial_stress_pa);
+    return 0;
+  });
+}
