@@ -556,7 +556,11 @@ namespace {
 struct Failure {
   std::string file;
   [[noreturn]] void operator()(const std::string& what) const {
-    throw std::runtime_error(file + ": " + what);
+    std::string line = file + ": " + what;
+    // Names quoted from a damaged file must not break the message into several lines.
+    for (char& c : line)
+      if (static_cast<unsigned char>(c) < 0x20) c = '?';
+    throw std::runtime_error(line);
   }
 };
 

@@ -61,9 +61,9 @@ void write_vtp(const std::filesystem::path& path, const PolyData& data,
                const WriteOptions& options);
 
 // Reads a .vtp written by write_vtp (and ordinary VTK-written PolyData with appended raw or
-// inline ascii/base64 data). Throws std::runtime_error with one clear line naming the file and
-// the problem: missing, truncated, corrupt (checksum mismatch, bad zlib stream), not VTK XML,
-// or another dataset type than PolyData.
+// base64, or inline ascii/base64 data). Throws std::runtime_error with one clear line naming the
+// file and the problem: missing, truncated, corrupt (checksum mismatch, bad zlib stream), not VTK
+// XML, or another dataset type than PolyData.
 PolyData read_vtp(const std::filesystem::path& path);
 
 // A ParaView collection: one <DataSet timestep= file=> per entry, written atomically.
