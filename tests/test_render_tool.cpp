@@ -263,8 +263,23 @@ TEST_F(RenderTool, SurfaceTrianglesTakeTheColourOfTheirCellOrMeanPointValue) {
     EXPECT_LE(colour_distance(pixel(img, 10e-3 / 3, -5e-3 / 3), map.at(1.0)), 3);
     EXPECT_LE(colour_distance(pixel(img, -10e-3 / 3, 5e-3 / 3), map.at(0.0)), 3);
   }
-  const ToolRun bad = run_tool(file.string() + " -o " + (dir / "x.png").string(), dir);
-  EXPECT_EQ(bad.code, 1); // "side" needs a side array
+  {
+    // No --color and no side array: plain grey, lit from the camera, so exactly the grey.
+    const fs::path png = dir / "plain.png";
+    const ToolRun r = run_tool(
+        file.string() + " -o " + png.string() + " --view top --width 400 --height 300", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Image img = read_png(png);
+    // No colour bar or legend: the 20 mm fill 90 % of the full width, centred.
+    const double ppm_full = 0.9 * 400 / 20e-3;
+    EXPECT_LE(
+        colour_distance(img.at(200 + static_cast<int>(5e-3 * ppm_full), 150), Rgb{200, 200, 200}),
+        3);
+    EXPECT_EQ(img.at(200 + static_cast<int>(10.5e-3 * ppm_full), 150), (Rgb{0, 0, 0}));
+  }
+  const ToolRun bad =
+      run_tool(file.string() + " -o " + (dir / "x.png").string() + " --color side", dir);
+  EXPECT_EQ(bad.code, 1); // asked for "side", which needs a side array
   EXPECT_NE(bad.err.find("side"), std::string::npos) << bad.err;
 }
 

@@ -49,6 +49,8 @@ struct Settings {
   rj::render::View view = rj::render::View::iso;
   int width = 1600, height = 1000;
   rj::render::StateColouring colouring;
+  // --color not given: "side" where the file has that array, plain otherwise (a surface).
+  bool colour_defaulted = true;
   rj::render::Rgb background;
   bool scale_bar = true;
   // Drawn with every frame in a plain colour, for context (the joint surface, walls, ...).
@@ -58,7 +60,9 @@ struct Settings {
 rj::render::Scene load(const fs::path& path, const Settings& settings) {
   const rj::vtk::PolyData state = rj::vtk::read_vtp(path);
   try {
-    rj::render::Scene scene = rj::render::state_scene(state, settings.colouring);
+    rj::render::StateColouring colouring = settings.colouring;
+    if (settings.colour_defaulted && !state.find_point_array("side")) colouring.by = "none";
+    rj::render::Scene scene = rj::render::state_scene(state, colouring);
     scene.background = settings.background;
     scene.scale_bar = settings.scale_bar;
     scene.add_geometry(settings.context);
@@ -145,7 +149,8 @@ int body(int argc, char** argv) {
       "PNG image to write; for a sequence, the directory for one PNG per frame")(
       "view", po::value<std::string>()->default_value("iso"), "iso, top, front or section")(
       "color", po::value<std::string>()->default_value("side"),
-      "'side' (point array side: below/above the joint), 'none' (plain), or the name of a "
+      "'side' (point array side: below/above the joint; by default when the file has it), "
+      "'none' (plain; the default otherwise), or the name of a "
       "numeric point array (for polygons: cell array, else the point array's mean); vector "
       "arrays by magnitude")("range", po::value<std::string>(),
                              "MIN,MAX of the colour map, in the array's units "
@@ -177,6 +182,7 @@ int body(int argc, char** argv) {
     throw std::invalid_argument("--width/--height: " + std::to_string(settings.width) + "x" +
                                 std::to_string(settings.height) + " is outside 16..16384 pixels");
   settings.colouring.by = vm["color"].as<std::string>();
+  settings.colour_defaulted = vm["color"].defaulted();
   if (vm.count("range")) settings.colouring.range = parse_range(vm["range"].as<std::string>());
   settings.background = parse_colour(vm["background"].as<std::string>());
   settings.scale_bar = !vm.count("no-scale-bar");
