@@ -157,8 +157,8 @@ TEST_F(RenderTool, ColourByScalarArrayFollowsTheMapAndDrawsAColourBar) {
   EXPECT_GT(high_hits, 20);
 }
 
-TEST_F(RenderTool, TopAndSectionAndIsoViewsRender) {
-  for (const char* view : {"top", "section", "iso"}) {
+TEST_F(RenderTool, TopAndIsoViewsRender) {
+  for (const char* view : {"top", "iso"}) {
     const fs::path png = dir / (std::string(view) + ".png");
     const ToolRun r = run_tool(state.string() + " -o " + png.string() + " --view " + view +
                                    " --color u_m --width 200 --height 150",
@@ -171,6 +171,29 @@ TEST_F(RenderTool, TopAndSectionAndIsoViewsRender) {
     // The block covers a good part of the frame in every view.
     EXPECT_GT(lit, img.width * img.height / 5) << view;
   }
+}
+
+TEST_F(RenderTool, SectionShowsFlatCutDiscs) {
+  const fs::path png = dir / "section.png";
+  const ToolRun r = run_tool(state.string() + " -o " + png.string() +
+                                 " --view section --color height_m --width 200 --height 150",
+                             dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Image img = read_png(png);
+  // As the front view with a colour bar; the plane y = 0 goes through the middle row of
+  // centres, so every cut disc has the full 1 mm radius.
+  const double ppm = 0.9 * 0.84 * 200 / 20e-3;
+  auto pixel = [&](double x, double z) {
+    return img.at(static_cast<int>(0.42 * 200 + x * ppm), static_cast<int>(75 - z * ppm));
+  };
+  const Colormap map = Colormap::sequential();
+  // Cut faces are unlit: the exact colour at the centre and near the rim alike.
+  EXPECT_LE(colour_distance(pixel(-1e-3, -5e-3), map.at(0.0)), 2);
+  EXPECT_LE(colour_distance(pixel(-1e-3 + 0.7e-3, -5e-3), map.at(0.0)), 2);
+  EXPECT_LE(colour_distance(pixel(1e-3, 5e-3), map.at(1.0)), 2);
+  // Between four discs (1.41 mm from their centres) the section has a hole.
+  EXPECT_EQ(pixel(0.0, -4e-3), (Rgb{0, 0, 0}));
+  EXPECT_EQ(pixel(2e-3, 2e-3), (Rgb{0, 0, 0}));
 }
 
 TEST_F(RenderTool, RunDirectoryBecomesAPngSequenceWithOneCameraAndOneColourRange) {
