@@ -111,9 +111,16 @@ SurfaceResult run_surface_job(const SurfaceJob& job, const Warn& warn) {
          ", implausible for a joint specimen (expected 5 mm to 10 m): check --units/--scale");
 
   r.metrics = measure_surface(r.mesh, job.sampling, job.azimuth_step);
-  if (!r.metrics.jrc_x.in_range || !r.metrics.jrc_y.in_range)
-    warn("JRC from Z2 lies outside the correlation's range 0-20 along " +
-         std::string(!r.metrics.jrc_x.in_range ? "x" : "y") + ": clamped");
+  for (const auto& [axis, jrc] :
+       {std::pair{"x", r.metrics.jrc_x}, std::pair{"y", r.metrics.jrc_y}}) {
+    if (jrc.in_range) continue;
+    std::ostringstream s;
+    s.precision(4);
+    s << "JRC along " << axis
+      << " from Z2 = " << (axis[0] == 'x' ? r.metrics.profiles.z2_x : r.metrics.profiles.z2_y)
+      << " lies outside the correlation's range 0-20: clamped to " << jrc.jrc;
+    warn(s.str());
+  }
   r.report = surface_report(job, r);
   if (!job.output.empty()) write_mesh(r.mesh, job.output);
   if (!job.report.empty()) write_file_atomic(job.report, r.report.dump(2) + "\n");
