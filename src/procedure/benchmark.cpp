@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include "procedure/bonding.hpp"
+#include "procedure/compression.hpp"
 #include "solve/cycle.hpp"
 #include "solve/neighbors.hpp"
 
@@ -45,17 +46,8 @@ BenchmarkResult run_benchmark(const BenchmarkSpec& spec, const Progress& progres
   pack.size = Vec3(edge, edge, 2.0 * edge) / std::cbrt(2.0);
   Model m = pack_box(benchmark_material(), pack, nullptr, progress);
   install_bonds(m, spec.bond_gap * pack.rmin);
-  // Unconfined: only the platens (z- and z+) stay, moving towards each other.
-  std::vector<Wall> platens;
-  for (const Wall& w : m.walls)
-    if (w.name == "z-" || w.name == "z+") platens.push_back(w);
-  m.walls = platens;
-  rebuild_neighbors(m, true);
-  const double height = m.walls[1].point.z() - m.walls[0].point.z();
-  // Quasi-static: an axial strain of 1e-7 per step at each platen.
-  const double speed = 0.5e-7 * height / m.dt;
-  m.walls[0].velocity = Vec3(0, 0, speed);
-  m.walls[1].velocity = Vec3(0, 0, -speed);
+  // Quasi-static: an axial strain of 1e-7 per step.
+  start_platen_compression(m, 1e-7);
   const auto t1 = std::chrono::steady_clock::now();
   out.genesis_s = std::chrono::duration<double>(t1 - t0).count();
   if (progress) progress("genesis done; timing the compression");
@@ -79,7 +71,7 @@ BenchmarkResult run_benchmark(const BenchmarkSpec& spec, const Progress& progres
   out.coordination = 2.0 * intact / out.particles;
   out.pairs_per_particle = static_cast<double>(m.interactions.pairs.size()) / out.particles;
   out.cracks = m.cracks.size();
-  out.axial_stress_pa = m.walls[1].normal_stress();
+  out.axial_stress_pa = platen_stress(m);
   out.neighbor_builds = builds;
   return out;
 }

@@ -1,0 +1,185 @@
+// Engine-level checks: contact detection against brute force, determinism across thread
+// counts, bit-identical restart through a state file, and clear errors on bad state files.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <omp.h>
+
+#include "detect/neighbor_pairs.hpp"
+#include "io/model_state.hpp"
+#include "model/random.hpp"
+#include "procedure/benchmark.hpp"
+#include "procedure/bonding.hpp"
+#include "procedure/compression.hpp"
+#include "procedure/pack.hpp"
+#include "solve/cycle.hpp"
+#include "solve/neighbors.hpp"
+
+using namespace rj;
+
+namespace {
+
+std::filesystem::path temp_dir() {
+  auto d = std::filesystem::temp_directory_path() / ("rj_test_engine_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+// A bonded packing of about 3,000 particles, made once; each test copies it.
+const Model& bonded_packing() {
+  static const Model model = [] {
+    BoxPacking spec;
+    spec.rmin = 1e-3;
+    spec.size = Vec3(0.022, 0.022, 0.044);
+    spec.seed = 7;
+    spec.expansion_stages = 10;
+    spec.steps_per_stage = 100;
+    spec.max_settle_steps = 3000;
+    Material mat = benchmark_material();
+    Model m = pack_box(mat, spec);
+    install_bonds(m, 0.3e-3);
+    start_platen_compression(m, 2e-6); // fast enough that bonds break within 2,000 steps
+    return m;
+  }();
+  return model;
+}
+
+template <class T> bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+void expect_identical(const Model& a, const Model& b) {
+  ASSERT_EQ(a.particles.size(), b.particles.size());
+  EXPECT_TRUE(same_bits(a.particles.id, b.particles.id));
+  EXPECT_TRUE(same_bits(a.particles.x, b.particles.x));
+  EXPECT_TRUE(same_bits(a.particles.v, b.particles.v));
+  EXPECT_TRUE(same_bits(a.particles.w, b.particles.w));
+  ASSERT_EQ(a.bonds.size(), b.bonds.size());
+  for (size_t k = 0; k < a.bonds.size(); ++k) {
+    ASSERT_EQ(std::memcmp(&a.bonds[k].normal_force, &b.bonds[k].normal_force, sizeof(double)), 0);
+    ASSERT_TRUE(same_bits(std::vector<Vec3>{a.bonds[k].shear_force, a.bonds[k].bending_moment},
+                          std::vector<Vec3>{b.bonds[k].shear_force, b.bonds[k].bending_moment}));
+    ASSERT_EQ(a.bonds[k].broken, b.bonds[k].broken);
+  }
+  ASSERT_EQ(a.cracks.size(), b.cracks.size());
+  for (size_t k = 0; k < a.cracks.size(); ++k) {
+    EXPECT_EQ(a.cracks[k].id_i, b.cracks[k].id_i);
+    EXPECT_EQ(a.cracks[k].step, b.cracks[k].step);
+  }
+  for (size_t w = 0; w < a.walls.size(); ++w) {
+    EXPECT_EQ(std::memcmp(a.walls[w].point.data(), b.walls[w].point.data(), 24), 0);
+    EXPECT_EQ(std::memcmp(a.walls[w].force.data(), b.walls[w].force.data(), 24), 0);
+  }
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(std::memcmp(&a.time, &b.time, sizeof(double)), 0);
+}
+
+} // namespace
+
+TEST(Detection, VerletListHoldsExactlyTheBruteForceContacts) {
+  Model m;
+  m.material = benchmark_material();
+  Random rnd(3);
+  const double L = 0.03;
+  for (int k = 0; k < 5000; ++k)
+    m.particles.add(Vec3(rnd.uniform(0, L), rnd.uniform(0, L), rnd.uniform(0, L)),
+                    rnd.uniform(0.6e-3, 1.0e-3), m.material.density);
+  m.skin = 0.2e-3;
+  int rebuilds = 0;
+  for (int round = 0; round < 60; ++round) {
+    if (update_neighbors(m)) ++rebuilds;
+    // Touching pairs from the Verlet list (by ids, since rebuilds reorder particles) ...
+    const Particles& p = m.particles;
+    std::vector<std::pair<uint32_t, uint32_t>> listed, brute;
+    for (const Pair& q : m.interactions.pairs) {
+      const double reach = p.r[q.i] + p.r[q.j];
+      if ((p.x[q.i] - p.x[q.j]).squaredNorm() < reach * reach)
+        listed.push_back(std::minmax(p.id[q.i], p.id[q.j]));
+    }
+    // ... equal those of testing every pair.
+    for (const auto& [i, j] : brute_force_pairs(p.x, p.r, 0.0))
+      brute.push_back(std::minmax(p.id[i], p.id[j]));
+    std::sort(listed.begin(), listed.end());
+    std::sort(brute.begin(), brute.end());
+    ASSERT_GT(brute.size(), 1000u);
+    ASSERT_EQ(listed, brute) << "round " << round;
+    // The list itself equals brute force at the build positions, skin included.
+    if (round % 10 == 0) {
+      std::vector<std::pair<uint32_t, uint32_t>> near, all;
+      for (const Pair& q : m.interactions.pairs) near.push_back(std::minmax(q.i, q.j));
+      for (const auto& pr : brute_force_pairs(p.x_ref, p.r, m.skin)) all.push_back(pr);
+      std::sort(near.begin(), near.end());
+      ASSERT_EQ(near, all);
+    }
+    // Random moves of up to a fifth of the skin.
+    for (size_t k = 0; k < p.size(); ++k)
+      m.particles.x[k] += Vec3(rnd.uniform(-1, 1), rnd.uniform(-1, 1), rnd.uniform(-1, 1)) * 0.04e-3;
+  }
+  EXPECT_GT(rebuilds, 5);
+}
+
+TEST(Determinism, OneAndTwoThreadsGiveIdenticalStates) {
+  Model one = bonded_packing(), two = bonded_packing();
+  ASSERT_GT(one.particles.size() + one.interactions.pairs.size(), 4096u); // parallel path
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  cycle(one, 1000);
+  omp_set_num_threads(2);
+  cycle(two, 1000);
+  omp_set_num_threads(saved);
+  EXPECT_GT(platen_stress(one), 1e6);
+  expect_identical(one, two);
+}
+
+TEST(Restart, SaveLoadContinuesBitForBit) {
+  Model straight = bonded_packing(), resumed = bonded_packing();
+  cycle(straight, 2000);
+  ASSERT_GT(straight.cracks.size(), 0u) << "the test should break bonds";
+  cycle(resumed, 1000);
+  const auto file = temp_dir() / "restart.vtp";
+  save_model(file, resumed);
+  Model loaded = load_model(file);
+  cycle(loaded, 1000);
+  expect_identical(straight, loaded);
+}
+
+TEST(StateFile, BadFilesGiveOneClearError) {
+  const auto dir = temp_dir();
+  Model m = bonded_packing();
+  const auto good = dir / "good.vtp";
+  save_model(good, m);
+  std::ifstream in(good, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  auto write = [&](const std::string& name, const std::string& data) {
+    std::ofstream(dir / name, std::ios::binary) << data;
+    return dir / name;
+  };
+  auto message = [](const std::filesystem::path& f) {
+    try {
+      load_model(f);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(dir / "missing.vtp").find("no such file"), std::string::npos);
+  for (size_t cut : {size_t{10}, bytes.size() / 3, bytes.size() - 100}) {
+    const std::string msg = message(write("cut.vtp", bytes.substr(0, cut)));
+    EXPECT_NE(msg, "no error");
+    EXPECT_EQ(msg.find('\n'), std::string::npos);
+  }
+  std::string flipped = bytes;
+  flipped[bytes.size() - 500] ^= 0x40;
+  EXPECT_NE(message(write("flip.vtp", flipped)), "no error");
+  EXPECT_NE(message(write("text.vtp", "solid cube\nendsolid\n")), "no error");
+  // A valid VTK file that is not a model state.
+  vtk::PolyData surface;
+  surface.points = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  surface.polys.connectivity = {0, 1, 2};
+  surface.polys.offsets = {3};
+  vtk::write_vtp(dir / "surface.vtp", surface);
+  EXPECT_NE(message(dir / "surface.vtp").find("not a rockjoint model state"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
