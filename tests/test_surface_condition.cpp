@@ -165,6 +165,28 @@ TEST(SurfaceCondition, LargeOverhangIsRefusedWithItsShare) {
   }
 }
 
+TEST(SurfaceCondition, InconsistentWindingIsMadeConsistent) {
+  rj::SyntheticSpec s;
+  s.kind = rj::SyntheticKind::sawtooth;
+  s.length = s.width = 20 * mm;
+  s.resolution = 0.5 * mm;
+  s.angle = 25 * deg;
+  s.wavelength = 5 * mm;
+  const rj::TriangleMesh good = rj::make_synthetic_surface(s);
+  rj::TriangleMesh mixed = good;
+  // Every third triangle wound the other way, triangle 0 kept.
+  for (size_t t = 1; t < mixed.triangle_count(); t += 3)
+    std::swap(mixed.triangles[t][1], mixed.triangles[t][2]);
+  const rj::MeshDefects d = rj::repair_mesh(mixed);
+  EXPECT_EQ(d.turned, (good.triangle_count() + 1) / 3);
+  ASSERT_EQ(mixed.triangle_count(), good.triangle_count());
+  for (size_t t = 0; t < good.triangle_count(); ++t)
+    EXPECT_LT((mixed.unit_normal(t) - good.unit_normal(t)).norm(), 1e-12) << t;
+  // Without the repair, a third of the surface would face down: a 33% "overhang".
+  rj::TriangleMesh copy = good;
+  EXPECT_EQ(rj::repair_mesh(copy).turned, 0u);
+}
+
 TEST(SurfaceCondition, RepairCountsAndRemovesDefects) {
   std::vector<Eigen::Vector2d> profile;
   for (int k = 0; k <= 4; ++k) profile.emplace_back(k * 1e-3, 0.0);

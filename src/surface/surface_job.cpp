@@ -82,6 +82,9 @@ SurfaceResult run_surface_job(const SurfaceJob& job, const Warn& warn) {
          " degenerate (zero-area) triangles removed");
   if (r.defects.duplicate_removed)
     warn(std::to_string(r.defects.duplicate_removed) + " duplicate triangles removed");
+  if (r.defects.turned)
+    warn(std::to_string(r.defects.turned) +
+         " triangles wound against their neighbours, turned over");
   if (r.defects.non_manifold_edges)
     warn(std::to_string(r.defects.non_manifold_edges) +
          " non-manifold edges (shared by more than two triangles)");
@@ -170,6 +173,7 @@ nlohmann::json surface_report(const SurfaceJob& job, const SurfaceResult& r) {
       {"directional", directional},
       {"defects",
        {{"degenerate_removed", r.defects.degenerate_removed},
+        {"turned", r.defects.turned},
         {"duplicate_removed", r.defects.duplicate_removed},
         {"non_manifold_edges", r.defects.non_manifold_edges},
         {"holes", r.defects.holes},

@@ -1,6 +1,7 @@
 #include "surface/topology.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 namespace rj {
@@ -19,6 +20,86 @@ struct DisjointSets {
 uint64_t edge_key(uint32_t a, uint32_t b) {
   if (a > b) std::swap(a, b);
   return (static_cast<uint64_t>(a) << 32) | b;
+}
+
+// Turns triangles so that neighbours across every two-triangle edge traverse it in opposite
+// directions (breadth first from each piece's first triangle), then turns whole pieces so that
+// each faces the same way as the largest. Returns the number of triangles turned.
+size_t orient_consistently(TriangleMesh& mesh) {
+  const size_t n = mesh.triangles.size();
+  struct Use {
+    uint64_t key;
+    uint32_t triangle;
+    bool forward; // traversed from the lower vertex index to the higher
+    bool operator<(const Use& o) const {
+      return key < o.key || (key == o.key && triangle < o.triangle);
+    }
+  };
+  std::vector<Use> uses;
+  uses.reserve(3 * n);
+  for (uint32_t t = 0; t < n; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
+      uses.push_back({edge_key(a, b), t, a < b});
+    }
+  std::sort(uses.begin(), uses.end());
+  constexpr uint32_t none = std::numeric_limits<uint32_t>::max();
+  // Up to 3 neighbours per triangle, and whether each shares the edge in the same direction.
+  std::vector<uint32_t> neighbour(3 * n, none);
+  std::vector<char> same_direction(3 * n, 0);
+  std::vector<uint8_t> degree(n, 0);
+  for (size_t i = 0; i < uses.size();) {
+    size_t j = i;
+    while (j < uses.size() && uses[j].key == uses[i].key) ++j;
+    if (j - i == 2) {
+      const Use &p = uses[i], &q = uses[i + 1];
+      const bool same = p.forward == q.forward;
+      neighbour[3 * p.triangle + degree[p.triangle]] = q.triangle;
+      same_direction[3 * p.triangle + degree[p.triangle]++] = same;
+      neighbour[3 * q.triangle + degree[q.triangle]] = p.triangle;
+      same_direction[3 * q.triangle + degree[q.triangle]++] = same;
+    }
+    i = j;
+  }
+  std::vector<char> flip(n, 0), seen(n, 0);
+  std::vector<uint32_t> piece_of(n), queue;
+  std::vector<Eigen::Vector3d> piece_facing;
+  std::vector<double> piece_area;
+  for (uint32_t start = 0; start < n; ++start) {
+    if (seen[start]) continue;
+    const auto piece = static_cast<uint32_t>(piece_facing.size());
+    piece_facing.emplace_back(Eigen::Vector3d::Zero());
+    piece_area.push_back(0);
+    seen[start] = 1;
+    queue.assign(1, start);
+    while (!queue.empty()) {
+      const uint32_t t = queue.back();
+      queue.pop_back();
+      piece_of[t] = piece;
+      const Eigen::Vector3d av = mesh.area_vector(t);
+      piece_facing[piece] += flip[t] ? Eigen::Vector3d(-av) : av;
+      piece_area[piece] += av.norm();
+      for (int k = 0; k < degree[t]; ++k) {
+        const uint32_t u = neighbour[3 * t + k];
+        if (seen[u]) continue; // a conflict here means a non-orientable piece: leave it
+        seen[u] = 1;
+        flip[u] = static_cast<char>(flip[t] ^ same_direction[3 * t + k]);
+        queue.push_back(u);
+      }
+    }
+  }
+  const size_t largest = static_cast<size_t>(
+      std::max_element(piece_area.begin(), piece_area.end()) - piece_area.begin());
+  size_t turned = 0;
+  for (uint32_t t = 0; t < n; ++t) {
+    const bool piece_against =
+        piece_of[t] != largest && piece_facing[piece_of[t]].dot(piece_facing[largest]) < 0;
+    if (flip[t] != piece_against) {
+      std::swap(mesh.triangles[t][1], mesh.triangles[t][2]);
+      ++turned;
+    }
+  }
+  return turned;
 }
 
 } // namespace
@@ -55,6 +136,7 @@ MeshDefects repair_mesh(TriangleMesh& mesh) {
     if (!drop[t]) kept.push_back(mesh.triangles[t]);
   mesh.triangles = std::move(kept);
   remove_unused_vertices(mesh);
+  if (!mesh.triangles.empty()) d.turned = orient_consistently(mesh);
 
   std::vector<uint64_t> edges;
   edges.reserve(mesh.triangles.size() * 3);
