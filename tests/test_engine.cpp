@@ -16,6 +16,7 @@
 #include "procedure/pack.hpp"
 #include "solve/cycle.hpp"
 #include "solve/neighbors.hpp"
+#include "solve/timestep.hpp"
 
 using namespace rj;
 
@@ -182,4 +183,45 @@ TEST(StateFile, BadFilesGiveOneClearError) {
   vtk::write_vtp(dir / "surface.vtp", surface);
   EXPECT_NE(message(dir / "surface.vtp").find("not a rockjoint model state"), std::string::npos);
   std::filesystem::remove_all(dir);
+}
+
+namespace {
+
+// Peak kinetic energy of the undamped bonded block over a fixed span of time, run with the
+// given fraction of the critical step, from a small random kick.
+double peak_kinetic_energy(double fraction_of_critical) {
+  Model m = bonded_packing();
+  for (Wall& w : m.walls) w.velocity.setZero();
+  m.material.damping = 0.0; // no damping to hide a growing mode
+  rebuild_neighbors(m, false);
+  const double crit = m.critical_dt;
+  set_timestep(m, fraction_of_critical * crit);
+  Random rnd(11);
+  for (Vec3& v : m.particles.v) v = Vec3(rnd.uniform(-1, 1), rnd.uniform(-1, 1), rnd.uniform(-1, 1)) * 1e-3;
+  double peak = 0;
+  const int steps = static_cast<int>(1500 / fraction_of_critical);
+  for (int s = 0; s < steps; ++s) {
+    step(m);
+    if (s % 10 == 0) {
+      double e = 0;
+      for (size_t k = 0; k < m.particles.size(); ++k)
+        e += m.particles.mass[k] * m.particles.v[k].squaredNorm() +
+             m.particles.inertia[k] * m.particles.w[k].squaredNorm();
+      peak = std::max(peak, 0.5 * e);
+    }
+    if (!std::isfinite(peak) || peak > 1e3) break;
+  }
+  return peak;
+}
+
+} // namespace
+
+TEST(TimeStep, BondedBlockIsStableAtTheCriticalStep) {
+  // Released locked-in strain energy and the kick give the same peak whatever the step,
+  // as long as the step is stable; an unstable one grows without bound.
+  const double at_critical = peak_kinetic_energy(1.0);
+  const double at_quarter = peak_kinetic_energy(0.25);
+  RecordProperty("peak_energy_ratio", std::to_string(at_critical / at_quarter));
+  EXPECT_TRUE(std::isfinite(at_critical));
+  EXPECT_NEAR(at_critical / at_quarter, 1.0, 0.2);
 }
