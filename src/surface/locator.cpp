@@ -48,11 +48,23 @@ SurfaceLocator::SurfaceLocator(const TriangleMesh& mesh, double cells_per_triang
   start_ = count;
   items_.resize(start_.back());
   std::vector<uint32_t> fill(start_.begin(), start_.end() - 1);
+  z_low_.assign(cells, std::numeric_limits<float>::infinity());
+  z_high_.assign(cells, -std::numeric_limits<float>::infinity());
   for (uint32_t t = 0; t < n; ++t) {
     size_t ix0, ix1, iy0, iy1;
     cell_range(t, ix0, ix1, iy0, iy1);
+    const double lo =
+        std::min({mesh.corner(t, 0).z(), mesh.corner(t, 1).z(), mesh.corner(t, 2).z()});
+    const double hi =
+        std::max({mesh.corner(t, 0).z(), mesh.corner(t, 1).z(), mesh.corner(t, 2).z()});
     for (size_t iy = iy0; iy <= iy1; ++iy)
-      for (size_t ix = ix0; ix <= ix1; ++ix) items_[fill[iy * nx_ + ix]++] = t;
+      for (size_t ix = ix0; ix <= ix1; ++ix) {
+        const size_t c = iy * nx_ + ix;
+        items_[fill[c]++] = t;
+        // Rounded outwards to float, so the range always contains the triangles.
+        z_low_[c] = std::min(z_low_[c], std::nextafter(static_cast<float>(lo), -INFINITY));
+        z_high_[c] = std::max(z_high_[c], std::nextafter(static_cast<float>(hi), INFINITY));
+      }
   }
 }
 
@@ -168,15 +180,20 @@ std::optional<SurfaceLocator::SegmentHit> SurfaceLocator::crossing(const Eigen::
   const double delta_y = step_y ? cell_ / std::abs(d.y()) : inf;
 
   std::optional<SegmentHit> best;
+  double enter_t = t0;
   while (true) {
     const size_t c = static_cast<size_t>(iy) * nx_ + static_cast<size_t>(ix);
-    for (uint32_t k = start_[c]; k < start_[c + 1]; ++k) {
+    const double leave_t = std::min({next_x, next_y, t1});
+    const double za = a.z() + enter_t * d.z(), zb = a.z() + leave_t * d.z();
+    const bool may_cross = std::min(za, zb) <= z_high_[c] && std::max(za, zb) >= z_low_[c];
+    for (uint32_t k = may_cross ? start_[c] : start_[c + 1]; k < start_[c + 1]; ++k) {
       double th;
       if (segment_hits(items_[k], a, d, th) && (!best || th < best->t))
         best = SegmentHit{items_[k], th, {}, {}};
     }
     const double exit_t = std::min(next_x, next_y);
     if ((best && best->t <= exit_t) || exit_t > t1) break;
+    enter_t = exit_t;
     if (next_x < next_y) {
       ix += step_x;
       next_x += delta_x;

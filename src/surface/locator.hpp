@@ -63,6 +63,9 @@ private:
   size_t nx_ = 1, ny_ = 1;
   std::vector<uint32_t> start_; // CSR row starts, size nx*ny + 1
   std::vector<uint32_t> items_; // triangle indices
+  // Height range of each cell's triangles, so that a segment passing above or below a cell
+  // skips its triangles.
+  std::vector<float> z_low_, z_high_;
   size_t cell_x(double x) const;
   size_t cell_y(double y) const;
   // Height and hit test for one triangle in plan; false when (x, y) is outside it.
