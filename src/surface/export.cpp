@@ -2,6 +2,7 @@
 
 #include <assimp/Exporter.hpp>
 #include <assimp/scene.h>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
