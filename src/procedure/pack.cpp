@@ -89,27 +89,45 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
     invalidate_neighbors(m);
     cycle(m, spec.steps_per_stage);
   }
-  // Locked-in stress: scale all radii together until the walls' mean stress is the requested
-  // one. The stress grows with the overlaps, about as E* times the radius strain, so each
-  // correction is a fraction of (target - stress)/E*.
+  // Locked-in stress: the expansion leaves the packing jammed well above the requested
+  // isotropic stress; all radii then shrink together, by secant steps on the measured
+  // stress-radius relation (nearly linear while the packing stays jammed), until the walls
+  // feel the requested stress in equilibrium.
   int64_t settle = 0;
-  double ratio = 1.0, stress = 0.0;
+  double ratio = 1.0;
   const double target = spec.isotropic_stress;
-  double scale = 1.0;
-  while (settle < spec.max_settle_steps) {
-    cycle(m, 50);
-    settle += 50;
-    stress = mean_wall_stress(m);
-    ratio = unbalanced_force_ratio(m);
-    const double error = target - stress;
-    if (std::abs(error) <= spec.stress_tolerance * target && ratio < spec.equilibrium_ratio) break;
-    const double change = std::clamp(0.5 * error / material.contact.modulus, -2e-3, 2e-3);
-    scale *= 1.0 + change;
+  auto relax = [&](int64_t most) {
+    for (int64_t s = 0; s < most && settle < spec.max_settle_steps; s += 100) {
+      cycle(m, 100);
+      settle += 100;
+      ratio = unbalanced_force_ratio(m);
+      if (ratio < spec.equilibrium_ratio) break;
+    }
+    return mean_wall_stress(m);
+  };
+  auto set_scale = [&](double scale) {
     for (size_t k = 0; k < p.size(); ++k) {
       p.r[k] = scale * radius[p.id[k]];
       p.set_density(k, material.density);
     }
+    invalidate_neighbors(m);
+  };
+  double s0 = 1.0, sigma0 = relax(spec.max_settle_steps / 4);
+  double s1 = 1.0 - 1e-3;
+  set_scale(s1);
+  double sigma1 = relax(500);
+  double stress = sigma1;
+  while (settle < spec.max_settle_steps) {
+    if (std::abs(stress - target) <= spec.stress_tolerance * target && ratio < spec.equilibrium_ratio)
+      break;
+    const double slope = (sigma1 - sigma0) / (s1 - s0);
+    double next = slope > 0.0 ? s1 + (target - sigma1) / slope : s1 * (1.0 + 1e-3);
+    next = std::clamp(next, s1 * 0.97, s1 * 1.01); // jammed: small steps, never a collapse
+    set_scale(next);
+    stress = relax(500);
+    s0 = s1, sigma0 = sigma1, s1 = next, sigma1 = stress;
   }
+  const Vec3 box = spec.size;
   if (progress) {
     std::ostringstream msg;
     msg << "settled after " << settle << " steps: wall stress " << stress << " Pa (target " << target
@@ -140,7 +158,8 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
   if (report) {
     report->particles = p.size();
     report->floaters_removed = removed;
-    report->porosity = 1.0 - solid_volume(p) / box_volume;
+    report->porosity = 1.0 - solid_volume(p) / (box.x() * box.y() * box.z());
+    (void)box_volume;
     const std::vector<int> c = contact_counts(m, false);
     double sum = 0;
     for (int v : c) sum += v;
