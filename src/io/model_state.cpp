@@ -90,7 +90,13 @@ std::vector<double> material_values(const Material& m) {
           m.bond.shear_std,
           m.bond.coulomb ? 1.0 : 0.0,
           m.bond.friction_angle,
-          m.damping};
+          m.damping,
+          m.smooth_joint.normal_stiffness,
+          m.smooth_joint.shear_stiffness,
+          m.smooth_joint.friction,
+          m.smooth_joint.dilation_angle,
+          m.smooth_joint.tensile_strength,
+          m.smooth_joint.shear_strength};
 }
 
 Material material_from(const std::vector<double>& v) {
@@ -109,6 +115,15 @@ Material material_from(const std::vector<double>& v) {
   m.bond.coulomb = v[11] != 0.0;
   m.bond.friction_angle = v[12];
   m.damping = v[13];
+  // States written before the smooth-joint properties existed hold 14 values.
+  if (v.size() >= 20) {
+    m.smooth_joint.normal_stiffness = v[14];
+    m.smooth_joint.shear_stiffness = v[15];
+    m.smooth_joint.friction = v[16];
+    m.smooth_joint.dilation_angle = v[17];
+    m.smooth_joint.tensile_strength = v[18];
+    m.smooth_joint.shear_strength = v[19];
+  }
   return m;
 }
 
@@ -306,7 +321,8 @@ Model model_from_polydata(const vtk::PolyData& d, const std::string& what) {
   m.seed = r.field<uint64_t>("seed", 1)[0];
   const auto& g = r.field<double>("gravity_m_per_s2", 1, 3);
   m.gravity = Vec3(g[0], g[1], g[2]);
-  m.material = material_from(r.field<double>("material", 14));
+  m.material = material_from(
+      r.field<double>("material", r.field_tuples("material") >= 20 ? 20 : 14));
 
   const auto& names = d.field_array("wall_names").as<uint8_t>();
   std::vector<std::string> wall_names;

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "detect/neighbor_pairs.hpp"
 #include "model/random.hpp"
 #include "solve/balance.hpp"
 #include "solve/cycle.hpp"
@@ -42,7 +43,7 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
   m.material.contact.friction = 0.0; // frictionless while packing, as in PFC genesis
   m.seed = spec.seed;
   m.skin = 0.2 * spec.rmin;
-  const Vec3 L = spec.size;
+  Vec3 L = spec.size;
   m.walls.push_back(Wall::plane("x-", Vec3(0, 0, 0), Vec3::UnitX()));
   m.walls.push_back(Wall::plane("x+", Vec3(L.x(), 0, 0), -Vec3::UnitX()));
   m.walls.push_back(Wall::plane("y-", Vec3(0, 0, 0), Vec3::UnitY()));
@@ -79,7 +80,8 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
   // Radius expansion in stages; masses follow the radii.
   Particles& p = m.particles;
   for (int stage = 1; stage <= spec.expansion_stages; ++stage) {
-    const double scale = spec.initial_scale + (1.0 - spec.initial_scale) * stage / spec.expansion_stages;
+    const double scale =
+        spec.initial_scale + (1.0 - spec.initial_scale) * stage / spec.expansion_stages;
     for (size_t k = 0; k < p.size(); ++k) {
       // Radii are drawn in id order; particles may have been reordered since.
       p.r[k] = scale * radius[p.id[k]];
@@ -89,49 +91,65 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
     invalidate_neighbors(m);
     cycle(m, spec.steps_per_stage);
   }
-  // Locked-in stress: the expansion leaves the packing jammed well above the requested
-  // isotropic stress; all radii then shrink together, by secant steps on the measured
-  // stress-radius relation (nearly linear while the packing stays jammed), until the walls
-  // feel the requested stress in equilibrium.
+  // Locked-in stress: the expansion leaves the packing jammed, mostly far above the requested
+  // isotropic stress. The walls, servo-controlled, then back off until each carries the
+  // requested stress in equilibrium; shrinking the radii instead does not converge, since
+  // near jamming the stress changes by orders of magnitude with a relative radius change of
+  // 1e-5 and the frictionless packing creeps between rounds.
   int64_t settle = 0;
   double ratio = 1.0;
   const double target = spec.isotropic_stress;
   auto relax = [&](int64_t most) {
-    for (int64_t s = 0; s < most && settle < spec.max_settle_steps; s += 100) {
-      cycle(m, 100);
-      settle += 100;
+    for (int64_t s = 0; s < most && settle < spec.max_settle_steps; s += 50) {
+      cycle(m, 50);
+      settle += 50;
       ratio = unbalanced_force_ratio(m);
       if (ratio < spec.equilibrium_ratio) break;
     }
-    return mean_wall_stress(m);
   };
-  auto set_scale = [&](double scale) {
-    for (size_t k = 0; k < p.size(); ++k) {
-      p.r[k] = scale * radius[p.id[k]];
-      p.set_density(k, material.density);
-    }
-    invalidate_neighbors(m);
+  auto update_areas = [&] {
+    const Vec3 e(m.walls[1].point.x() - m.walls[0].point.x(),
+                 m.walls[3].point.y() - m.walls[2].point.y(),
+                 m.walls[5].point.z() - m.walls[4].point.z());
+    m.walls[0].area = m.walls[1].area = e.y() * e.z();
+    m.walls[2].area = m.walls[3].area = e.x() * e.z();
+    m.walls[4].area = m.walls[5].area = e.x() * e.y();
   };
-  double s0 = 1.0, sigma0 = relax(spec.max_settle_steps / 4);
-  double s1 = 1.0 - 1e-3;
-  set_scale(s1);
-  double sigma1 = relax(500);
-  double stress = sigma1;
-  while (settle < spec.max_settle_steps) {
-    if (std::abs(stress - target) <= spec.stress_tolerance * target && ratio < spec.equilibrium_ratio)
-      break;
-    const double slope = (sigma1 - sigma0) / (s1 - s0);
-    double next = slope > 0.0 ? s1 + (target - sigma1) / slope : s1 * (1.0 + 1e-3);
-    next = std::clamp(next, s1 * 0.97, s1 * 1.01); // jammed: small steps, never a collapse
-    set_scale(next);
-    stress = relax(500);
-    s0 = s1, sigma0 = sigma1, s1 = next, sigma1 = stress;
+  // The walls, servo-controlled, then carry the requested stress: the jammed packing relaxes
+  // to it without the radii changing again.
+  double stress = 0.0;
+  relax(spec.steps_per_stage * 2);
+  // A gentle servo: the packing's response lags the walls by a wave crossing; a faster one
+  // overshoots into oscillation.
+  const double relaxation = 0.02;
+  for (Wall& w : m.walls) {
+    w.servo.active = true;
+    w.servo.target_stress = target;
+    w.servo.relaxation = relaxation;
+    w.servo.max_speed = 0.02 * spec.rmin / m.dt;
   }
-  const Vec3 box = spec.size;
+  while (settle < spec.max_settle_steps) {
+    relax(200);
+    update_areas();
+    stress = mean_wall_stress(m);
+    bool each = true;
+    for (const Wall& w : m.walls)
+      each = each && std::abs(w.normal_stress() - target) <= spec.stress_tolerance * target;
+    if (each && ratio < spec.equilibrium_ratio) break;
+  }
+  for (Wall& w : m.walls) w.servo.active = false, w.velocity.setZero();
+  L = Vec3(m.walls[1].point.x() - m.walls[0].point.x(), m.walls[3].point.y() - m.walls[2].point.y(),
+           m.walls[5].point.z() - m.walls[4].point.z());
+  // The box now spans [origin, origin + L].
+  const Vec3 origin(m.walls[0].point.x(), m.walls[2].point.y(), m.walls[4].point.z());
+  for (Vec3& x : p.x) x -= origin;
+  for (Wall& w : m.walls) w.point -= origin;
+  if (report) report->box = L;
+  const Vec3 box = L;
   if (progress) {
     std::ostringstream msg;
-    msg << "settled after " << settle << " steps: wall stress " << stress << " Pa (target " << target
-        << "), unbalanced force ratio " << ratio;
+    msg << "settled after " << settle << " steps: wall stress " << stress << " Pa (target "
+        << target << "), unbalanced force ratio " << ratio;
     progress(msg.str());
   }
 

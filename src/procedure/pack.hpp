@@ -18,14 +18,14 @@ struct BoxPacking {
   double porosity = 0.36;           // porosity the radius expansion reaches, before the radii
                                     // shrink to the isotropic stress (dense: past jamming)
   uint64_t seed = 1;
-  double initial_scale = 0.5;       // radii at placement, as a fraction of the final ones
+  double initial_scale = 0.5; // radii at placement, as a fraction of the final ones
   int expansion_stages = 20;
   int steps_per_stage = 150;
-  double isotropic_stress = 1e6;    // Pa: the walls' mean stress after settling (locked-in)
-  double stress_tolerance = 0.1;    // relative
-  double equilibrium_ratio = 1e-2;  // mean unbalanced force / mean contact force to stop
+  double isotropic_stress = 1e6;   // Pa: the walls' mean stress after settling (locked-in)
+  double stress_tolerance = 0.1;   // relative
+  double equilibrium_ratio = 1e-2; // mean unbalanced force / mean contact force to stop
   int max_settle_steps = 20000;
-  int min_contacts = 3;             // particles with fewer are floaters and removed
+  int min_contacts = 3; // particles with fewer are floaters and removed
 };
 
 struct PackingReport {
@@ -36,6 +36,7 @@ struct PackingReport {
   double contact_coordination = 0.0; // mean touching contacts per particle
   int64_t steps = 0;
   double unbalanced_ratio = 0.0;
+  Vec3 box = Vec3::Zero(); // the box's edges at the end (the walls moved to the stress)
 };
 
 using Progress = std::function<void(const std::string&)>;

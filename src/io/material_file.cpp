@@ -1,0 +1,227 @@
+#include "io/material_file.hpp"
+
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <functional>
+#include <iomanip>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "io/atomic_file.hpp"
+#include "model/units.hpp"
+
+namespace rj {
+namespace {
+
+namespace po = boost::program_options;
+
+struct Key {
+  const char* name; // section.key
+  Dimension dim;
+  const char* help; // unit and meaning, written as the comment above the key
+  std::function<double&(MaterialFile&)> field;
+  bool optional = false; // one of an alternative pair
+};
+
+std::vector<Key> keys() {
+  using M = MaterialFile;
+  return {
+      {"particle.density", Dimension::density, "kg/m3: solid density of the grains",
+       [](M& m) -> double& { return m.material.density; }},
+      {"particle.modulus", Dimension::stress,
+       "Pa: contact modulus Ec (kn = pi rmin^2 Ec / (R1+R2))",
+       [](M& m) -> double& { return m.material.contact.modulus; }},
+      {"particle.stiffness_ratio", Dimension::dimensionless, "kn/ks of the contacts (kappa)",
+       [](M& m) -> double& { return m.material.contact.stiffness_ratio; }},
+      {"particle.friction", Dimension::dimensionless, "particle friction coefficient mu",
+       [](M& m) -> double& { return m.material.contact.friction; }},
+      {"bond.radius_multiplier", Dimension::dimensionless,
+       "lambda: bond radius / smaller particle radius",
+       [](M& m) -> double& { return m.material.bond.radius_multiplier; }},
+      {"bond.modulus", Dimension::stress, "Pa: bond modulus Eb",
+       [](M& m) -> double& { return m.material.bond.modulus; }},
+      {"bond.stiffness_ratio", Dimension::dimensionless, "knb/ksb of the bonds (kappa bar)",
+       [](M& m) -> double& { return m.material.bond.stiffness_ratio; }},
+      {"bond.tensile_mean", Dimension::stress, "Pa: mean bond tensile strength",
+       [](M& m) -> double& { return m.material.bond.tensile_mean; }},
+      {"bond.tensile_std", Dimension::stress, "Pa: standard deviation of the tensile strength",
+       [](M& m) -> double& { return m.material.bond.tensile_std; }},
+      {"bond.shear_mean", Dimension::stress,
+       "Pa: mean bond shear strength (or give cohesion_mean and friction_angle)",
+       [](M& m) -> double& { return m.material.bond.shear_mean; }, true},
+      {"bond.shear_std", Dimension::stress, "Pa: standard deviation of the shear strength",
+       [](M& m) -> double& { return m.material.bond.shear_std; }, true},
+      {"bond.cohesion_mean", Dimension::stress, "Pa: mean bond cohesion c (Coulomb shear strength)",
+       [](M& m) -> double& { return m.material.bond.shear_mean; }, true},
+      {"bond.cohesion_std", Dimension::stress, "Pa: standard deviation of the cohesion",
+       [](M& m) -> double& { return m.material.bond.shear_std; }, true},
+      {"bond.friction_angle", Dimension::angle, "deg: bond friction angle phi (with cohesion)",
+       [](M& m) -> double& { return m.material.bond.friction_angle; }, true},
+      {"solver.damping", Dimension::dimensionless, "local damping coefficient alpha",
+       [](M& m) -> double& { return m.material.damping; }},
+      {"genesis.porosity", Dimension::dimensionless, "target porosity of the packing",
+       [](M& m) -> double& { return m.porosity; }},
+      {"genesis.isotropic_stress", Dimension::stress,
+       "Pa: locked-in isotropic stress before bonding",
+       [](M& m) -> double& { return m.isotropic_stress; }},
+      {"genesis.bond_gap", Dimension::dimensionless,
+       "bonding gap tolerance as a fraction of the smallest radius",
+       [](M& m) -> double& { return m.bond_gap_ratio; }},
+      {"smooth_joint.normal_stiffness", Dimension::stiffness,
+       "Pa/m: normal stiffness per unit area",
+       [](M& m) -> double& { return m.material.smooth_joint.normal_stiffness; }},
+      {"smooth_joint.shear_stiffness", Dimension::stiffness, "Pa/m: shear stiffness per unit area",
+       [](M& m) -> double& { return m.material.smooth_joint.shear_stiffness; }},
+      {"smooth_joint.friction", Dimension::dimensionless, "joint friction coefficient",
+       [](M& m) -> double& { return m.material.smooth_joint.friction; }},
+      {"smooth_joint.dilation_angle", Dimension::angle, "deg: dilation angle",
+       [](M& m) -> double& { return m.material.smooth_joint.dilation_angle; }},
+      {"smooth_joint.tensile_strength", Dimension::stress,
+       "Pa: bonded joint tensile strength (0: unbonded)",
+       [](M& m) -> double& { return m.material.smooth_joint.tensile_strength; }},
+      {"smooth_joint.shear_strength", Dimension::stress, "Pa: bonded joint cohesion",
+       [](M& m) -> double& { return m.material.smooth_joint.shear_strength; }},
+  };
+}
+
+std::string key_of(const po::error& e) {
+  // program_options puts the option name in its messages as '--name' or 'name'.
+  const std::string what = e.what();
+  const auto a = what.find('\''), b = what.find('\'', a + 1);
+  std::string k =
+      a != std::string::npos && b != std::string::npos ? what.substr(a + 1, b - a - 1) : what;
+  while (!k.empty() && k[0] == '-') k.erase(0, 1);
+  return k;
+}
+
+void require_positive(const std::string& what, const char* key, double v) {
+  if (!(v > 0.0)) throw std::runtime_error(what + ": " + key + " must be positive");
+}
+void require_non_negative(const std::string& what, const char* key, double v) {
+  if (!(v >= 0.0)) throw std::runtime_error(what + ": " + key + " must not be negative");
+}
+
+} // namespace
+
+MaterialFile parse_material_text(const std::string& text, const std::string& what) {
+  const std::vector<Key> all = keys();
+  po::options_description desc;
+  for (const Key& k : all) desc.add_options()(k.name, po::value<std::string>());
+  po::variables_map vm;
+  std::istringstream in(text);
+  try {
+    po::store(po::parse_config_file(in, desc, false), vm);
+  } catch (const po::unknown_option& e) {
+    throw std::runtime_error(what + ": unknown key '" + key_of(e) + "'");
+  } catch (const po::multiple_occurrences& e) {
+    throw std::runtime_error(what + ": key '" + key_of(e) + "' given twice");
+  } catch (const po::error& e) {
+    throw std::runtime_error(what + ": " + e.what());
+  }
+  MaterialFile m;
+  for (const Key& k : all) {
+    if (!vm.count(k.name)) {
+      if (k.optional) continue;
+      throw std::runtime_error(what + ": missing key '" + k.name + "'");
+    }
+    const std::string value = vm[k.name].as<std::string>();
+    try {
+      k.field(m) = parse_quantity(value, k.dim);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(what + ": key '" + k.name + "': " + e.what());
+    }
+  }
+  const bool shear = vm.count("bond.shear_mean") || vm.count("bond.shear_std");
+  const bool coulomb = vm.count("bond.cohesion_mean") || vm.count("bond.cohesion_std") ||
+                       vm.count("bond.friction_angle");
+  if (shear && coulomb)
+    throw std::runtime_error(what + ": give either bond.shear_mean/shear_std or bond.cohesion_mean/"
+                                    "cohesion_std/friction_angle, not both");
+  const char* missing = nullptr;
+  if (!shear && !coulomb)
+    missing = "bond.shear_mean";
+  else if (shear && !vm.count("bond.shear_mean"))
+    missing = "bond.shear_mean";
+  else if (shear && !vm.count("bond.shear_std"))
+    missing = "bond.shear_std";
+  else if (coulomb && !vm.count("bond.cohesion_mean"))
+    missing = "bond.cohesion_mean";
+  else if (coulomb && !vm.count("bond.cohesion_std"))
+    missing = "bond.cohesion_std";
+  else if (coulomb && !vm.count("bond.friction_angle"))
+    missing = "bond.friction_angle";
+  if (missing) throw std::runtime_error(what + ": missing key '" + missing + "'");
+  m.material.bond.coulomb = coulomb;
+
+  const Material& t = m.material;
+  require_positive(what, "particle.density", t.density);
+  require_positive(what, "particle.modulus", t.contact.modulus);
+  require_positive(what, "particle.stiffness_ratio", t.contact.stiffness_ratio);
+  require_non_negative(what, "particle.friction", t.contact.friction);
+  require_positive(what, "bond.radius_multiplier", t.bond.radius_multiplier);
+  require_positive(what, "bond.modulus", t.bond.modulus);
+  require_positive(what, "bond.stiffness_ratio", t.bond.stiffness_ratio);
+  require_positive(what, "bond.tensile_mean", t.bond.tensile_mean);
+  require_non_negative(what, "bond.tensile_std", t.bond.tensile_std);
+  require_positive(what, coulomb ? "bond.cohesion_mean" : "bond.shear_mean", t.bond.shear_mean);
+  require_non_negative(what, coulomb ? "bond.cohesion_std" : "bond.shear_std", t.bond.shear_std);
+  if (!(t.bond.friction_angle >= 0.0 && t.bond.friction_angle < 0.5 * std::numbers::pi))
+    throw std::runtime_error(what + ": bond.friction_angle must lie in [0, 90) deg");
+  if (!(t.damping >= 0.0 && t.damping < 1.0))
+    throw std::runtime_error(what + ": solver.damping must lie in [0, 1)");
+  if (!(m.porosity > 0.2 && m.porosity < 0.6))
+    throw std::runtime_error(what + ": genesis.porosity must lie between 0.2 and 0.6");
+  require_positive(what, "genesis.isotropic_stress", m.isotropic_stress);
+  require_positive(what, "genesis.bond_gap", m.bond_gap_ratio);
+  const SmoothJointProperties& j = t.smooth_joint;
+  require_non_negative(what, "smooth_joint.normal_stiffness", j.normal_stiffness);
+  require_non_negative(what, "smooth_joint.shear_stiffness", j.shear_stiffness);
+  require_non_negative(what, "smooth_joint.friction", j.friction);
+  require_non_negative(what, "smooth_joint.tensile_strength", j.tensile_strength);
+  require_non_negative(what, "smooth_joint.shear_strength", j.shear_strength);
+  return m;
+}
+
+MaterialFile read_material_file(const std::filesystem::path& path) {
+  return parse_material_text(read_file(path), path.string());
+}
+
+std::string material_file_text(const MaterialFile& m, const std::string& heading) {
+  std::ostringstream out;
+  out << std::setprecision(17);
+  if (!heading.empty()) {
+    std::istringstream lines(heading);
+    for (std::string line; std::getline(lines, line);) out << "# " << line << "\n";
+  }
+  out << "# Values in SI units (unit suffixes such as MPa, GPa, deg, g/cm3 are accepted).\n";
+  MaterialFile copy = m;
+  std::string section;
+  for (const Key& k : keys()) {
+    const std::string name = k.name;
+    const bool coulomb_key = name == "bond.cohesion_mean" || name == "bond.cohesion_std" ||
+                             name == "bond.friction_angle";
+    const bool shear_key = name == "bond.shear_mean" || name == "bond.shear_std";
+    if ((coulomb_key && !m.material.bond.coulomb) || (shear_key && m.material.bond.coulomb))
+      continue;
+    const auto dot = name.find('.');
+    if (name.substr(0, dot) != section) {
+      section = name.substr(0, dot);
+      out << "\n[" << section << "]\n";
+    }
+    double v = k.field(copy);
+    const bool angle = k.dim == Dimension::angle;
+    if (angle) v *= 180.0 / std::numbers::pi;
+    out << "# " << k.help << "\n"
+        << name.substr(dot + 1) << " = " << v << (angle ? "deg" : "") << "\n";
+  }
+  return out.str();
+}
+
+void write_material_file(const std::filesystem::path& path, const MaterialFile& m,
+                         const std::string& heading) {
+  write_file_atomic(path, material_file_text(m, heading));
+}
+
+} // namespace rj

@@ -1,0 +1,106 @@
+// rj-specimen: a bonded-particle rock specimen (box, cylinder or disc) from a material file,
+// saved as a model state, with a JSON summary of its genesis.
+#include <cstdio>
+#include <omp.h>
+#include <sstream>
+
+#include "common/cli.hpp"
+#include "io/atomic_file.hpp"
+#include "io/material_file.hpp"
+#include "io/model_state.hpp"
+#include "procedure/specimen.hpp"
+
+namespace {
+
+rj::Vec3 shape_size(rj::SpecimenShape shape, const std::vector<double>& v) {
+  using rj::SpecimenShape;
+  switch (shape) {
+  case SpecimenShape::box:
+    if (v.size() != 3) throw std::invalid_argument("--size of a box takes three edges X,Y,Z");
+    return rj::Vec3(v[0], v[1], v[2]);
+  case SpecimenShape::cylinder:
+    if (v.size() != 2) throw std::invalid_argument("--size of a cylinder takes DIAMETER,HEIGHT");
+    return rj::Vec3(v[0], v[0], v[1]);
+  case SpecimenShape::disc:
+    if (v.size() != 2) throw std::invalid_argument("--size of a disc takes DIAMETER,THICKNESS");
+    return rj::Vec3(v[0], v[1], v[0]);
+  }
+  return rj::Vec3::Zero();
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  return rj::cli::run("rj-specimen", [&] {
+    namespace po = rj::cli::po;
+    po::options_description opts("rj-specimen options");
+    opts.add_options()("shape", po::value<std::string>()->required(),
+                       "box, cylinder (axis z) or disc (axis y)")(
+        "size", po::value<std::string>()->required(),
+        "box: X,Y,Z; cylinder: DIAMETER,HEIGHT; disc: DIAMETER,THICKNESS (lengths, e.g. "
+        "20mm,40mm)")("rmin", po::value<std::string>()->required(),
+                      "smallest particle radius (length)")(
+        "ratio", po::value<double>()->default_value(1.66), "largest / smallest radius")(
+        "material", po::value<std::string>()->required(),
+        "material file (INI)")("seed", po::value<unsigned long>()->default_value(1), "random seed")(
+        "porosity", po::value<double>(), "target porosity (default: the material file's)")(
+        "isotropic-stress", po::value<std::string>(),
+        "locked-in isotropic stress before bonding (default: the material file's)")(
+        "threads", po::value<int>()->default_value(0), "OpenMP threads (0: default)")(
+        "output,o", po::value<std::string>()->required(), "specimen state file (.vtp)")(
+        "summary", po::value<std::string>(),
+        "JSON summary of the genesis")("quiet,q", "no progress on stderr");
+    po::variables_map vm;
+    if (!rj::cli::parse(argc, argv, "rj-specimen",
+                        "rj-specimen --shape box|cylinder|disc --size ... --rmin R [--ratio 1.66] "
+                        "--material M.ini [--seed S] -o SPECIMEN.vtp [--summary S.json]",
+                        opts, nullptr, vm))
+      return 0;
+    const rj::MaterialFile mat = rj::read_material_file(vm["material"].as<std::string>());
+    rj::SpecimenSpec spec;
+    spec.shape = rj::parse_shape(vm["shape"].as<std::string>());
+    spec.size = shape_size(
+        spec.shape, rj::parse_quantity_list(vm["size"].as<std::string>(), rj::Dimension::length));
+    spec.rmin = rj::cli::quantity(vm, "rmin", rj::Dimension::length);
+    spec.ratio = vm["ratio"].as<double>();
+    spec.seed = vm["seed"].as<unsigned long>();
+    spec.porosity = vm.count("porosity") ? vm["porosity"].as<double>() : mat.porosity;
+    spec.isotropic_stress = vm.count("isotropic-stress")
+                                ? rj::cli::quantity(vm, "isotropic-stress", rj::Dimension::stress)
+                                : mat.isotropic_stress;
+    spec.bond_gap = mat.bond_gap_ratio;
+    if (!(spec.ratio >= 1.0)) throw std::invalid_argument("--ratio must be at least 1");
+    if (!(spec.porosity > 0.2 && spec.porosity < 0.6))
+      throw std::invalid_argument("--porosity must lie between 0.2 and 0.6");
+    if (!(spec.isotropic_stress > 0.0))
+      throw std::invalid_argument("--isotropic-stress must be positive");
+    const int threads = vm["threads"].as<int>();
+    if (threads < 0) throw std::invalid_argument("--threads must not be negative");
+    if (threads > 0) omp_set_num_threads(threads);
+    const bool quiet = vm.count("quiet") > 0;
+    rj::SpecimenReport r;
+    const rj::Model m = rj::make_specimen(mat.material, spec, &r, [&](const std::string& s) {
+      if (!quiet) rj::cli::info("rj-specimen", s);
+    });
+    char json[1024];
+    std::snprintf(
+        json, sizeof json,
+        "{\"shape\": \"%s\", \"size_m\": [%.9g, %.9g, %.9g], \"rmin_m\": %.9g, \"ratio\": %.6g, "
+        "\"seed\": %lu, \"particles\": %zu, \"porosity\": %.6f, \"target_porosity\": %.6f, "
+        "\"coordination\": %.4f, \"contact_coordination\": %.4f, \"bonds\": %zu, "
+        "\"floaters_removed\": %zu, \"locked_in_stress_pa\": %.6g, "
+        "\"target_isotropic_stress_pa\": %.6g, \"max_bond_gap_m\": %.6g, "
+        "\"bond_gap_tolerance_m\": %.6g, \"steps\": %ld, \"genesis_s\": %.3f}\n",
+        rj::shape_name(spec.shape), spec.size.x(), spec.size.y(), spec.size.z(), spec.rmin,
+        spec.ratio, static_cast<unsigned long>(spec.seed), r.particles, r.porosity, spec.porosity,
+        r.coordination, r.contact_coordination, r.bonds, r.floaters_removed, r.locked_in_stress_pa,
+        spec.isotropic_stress, r.max_bond_gap, spec.bond_gap * spec.rmin,
+        static_cast<long>(r.steps), r.genesis_s);
+    rj::save_model(vm["output"].as<std::string>(), m);
+    if (vm.count("summary"))
+      rj::write_file_atomic(vm["summary"].as<std::string>(), json);
+    else
+      std::fputs(json, stdout);
+    return 0;
+  });
+}
