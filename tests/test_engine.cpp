@@ -33,7 +33,7 @@ const Model& bonded_packing() {
   static const Model model = [] {
     BoxPacking spec;
     spec.rmin = 1e-3;
-    spec.size = Vec3(0.022, 0.022, 0.044);
+    spec.size = Vec3(0.026, 0.026, 0.052);
     spec.seed = 7;
     spec.expansion_stages = 10;
     spec.steps_per_stage = 100;

@@ -38,7 +38,8 @@ inline ContactKinematics sphere_kinematics(const Vec3& xi, double ri, const Vec3
   ContactKinematics k;
   const Vec3 d = xj - xi;
   const double dist = d.norm();
-  k.normal = d / dist;
+  const double inv_dist = 1.0 / dist;
+  k.normal = d * inv_dist;
   k.gap = dist - ri - rj;
   k.arm_i = (ri + 0.5 * k.gap) * k.normal;
   k.point = xi + k.arm_i;
@@ -47,7 +48,7 @@ inline ContactKinematics sphere_kinematics(const Vec3& xi, double ri, const Vec3
   k.spin = wj - wi;
   // The centres moved by the current velocities during the last step, so the normal turned
   // by n x (vj - vi) dt / d (first order), without storing the old normal.
-  k.turn = (k.normal.cross(vj - vi) / dist + 0.5 * (wi + wj).dot(k.normal) * k.normal) * dt;
+  k.turn = (k.normal.cross(vj - vi) * inv_dist + 0.5 * (wi + wj).dot(k.normal) * k.normal) * dt;
   return k;
 }
 

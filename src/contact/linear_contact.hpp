@@ -3,6 +3,7 @@
 //   Fn = kn u (u the overlap), Fs <- Fs - ks dus, |Fs| <= mu Fn,
 //   kn = A E*/L with A = pi min(R1,R2)^2, L = R1 + R2 (wall: L = R), ks = kn/kappa*.
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 
 #include "contact/kinematics.hpp"
@@ -35,8 +36,8 @@ struct LinearContact {
     const double fn = kn * overlap;
     shear_force = k.rotate_with_plane(shear_force) - ks * k.shear_increment(dt);
     const double limit = friction * fn;
-    const double fs = shear_force.norm();
-    if (fs > limit) shear_force *= (fs > 0.0 ? limit / fs : 0.0);
+    const double fs2 = shear_force.squaredNorm();
+    if (fs2 > limit * limit) shear_force *= limit / std::sqrt(fs2);
     return fn * k.normal + shear_force;
   }
 };

@@ -29,14 +29,18 @@ struct ParallelBondProperties {
 // Section and stiffness of one bond, derived from its particles' radii.
 struct BondSection {
   double radius, area, inertia, polar, kn, ks;
-  BondSection(const ParallelBondProperties& p, double ri, double rj) {
+  BondSection(const ParallelBondProperties& p, double ri, double rj)
+      : BondSection(p, ri, rj, 1.0 / (ri + rj), 1.0 / p.stiffness_ratio) {}
+  // With 1/(ri + rj) and 1/kappab already known (the solver's inner loop has them).
+  BondSection(const ParallelBondProperties& p, double ri, double rj, double inv_rsum,
+              double inv_ratio) {
     radius = p.radius_multiplier * std::min(ri, rj);
     const double r2 = radius * radius;
     area = std::numbers::pi * r2;
     inertia = 0.25 * std::numbers::pi * r2 * r2;
     polar = 2.0 * inertia;
-    kn = p.modulus / (ri + rj);
-    ks = kn / p.stiffness_ratio;
+    kn = p.modulus * inv_rsum;
+    ks = kn * inv_ratio;
   }
 };
 
@@ -82,10 +86,17 @@ struct ParallelBond {
     twist_moment -= s.ks * s.polar * dtheta_t;
     bending_moment -= s.kn * s.inertia * (dtheta - dtheta_t * k.normal);
 
-    const double sigma = tensile_stress(s);
-    if (sigma >= tensile_strength) {
+    // The edge-stress criteria multiplied through by the area (A/I = 4/R^2, A/J = 2/R^2),
+    // which saves the divisions in this hot loop.
+    const double inv_radius = 1.0 / s.radius;
+    const double tension_times_area = normal_force + 4.0 * bending_moment.norm() * inv_radius;
+    const double shear_times_area = shear_force.norm() + 2.0 * std::abs(twist_moment) * inv_radius;
+    const double shear_limit_times_area =
+        p.coulomb ? shear_strength * s.area - normal_force * std::tan(p.friction_angle)
+                  : shear_strength * s.area;
+    if (tension_times_area >= tensile_strength * s.area) {
       break_as(CrackMode::tension);
-    } else if (shear_stress(s) >= shear_limit(p, s)) {
+    } else if (shear_times_area >= shear_limit_times_area) {
       break_as(CrackMode::shear);
     }
     if (!intact()) return {Vec3::Zero(), Vec3::Zero()};

@@ -51,6 +51,8 @@ class Stepper {
 public:
   explicit Stepper(Model& m)
       : m_(m), p_(m.particles), in_(m.interactions), mat_(m.material), dt_(m.dt),
+        contact_inv_ratio_(1.0 / m.material.contact.stiffness_ratio),
+        bond_inv_ratio_(1.0 / m.material.bond.stiffness_ratio),
         broken_(static_cast<size_t>(omp_get_max_threads())) {}
 
   void run() {
@@ -62,35 +64,41 @@ public:
 #pragma omp parallel if (parallel)
     {
       const int tid = omp_get_thread_num();
-      clear_loads();
       // Even blocks, then odd blocks: a block's pairs write to its own and the next block.
+      // An even block first clears the loads of both, which no other even block touches.
       for (size_t parity = 0; parity < 2; ++parity) {
 #pragma omp for schedule(dynamic, 1)
-        for (size_t b = parity; b < blocks; b += 2)
+        for (size_t b = parity; b < blocks; b += 2) {
+          if (parity == 0) clear_loads(in_.block_begin[b], in_.block_begin[std::min(b + 2, blocks)]);
           for (uint32_t q = in_.block_pairs[b]; q < in_.block_pairs[b + 1]; ++q) pair_update(q, tid);
+        }
       }
       if (has_leftovers) {
 #pragma omp single
         for (size_t q = in_.block_pairs.back(); q < in_.pairs.size(); ++q)
           pair_update(static_cast<uint32_t>(q), tid);
       }
-      integrate(tid);
+      // Chunks of a fixed size, handed out dynamically: a thread the system preempts holds
+      // up no more than one chunk.
+      constexpr size_t chunk = 1024;
+#pragma omp for schedule(dynamic, 1)
+      for (size_t a = 0; a < n; a += chunk) integrate(a, std::min(n, a + chunk));
     }
     finish();
   }
 
 private:
-  void clear_loads() {
+  // Loads of particles [a, b) before any contact acts: gravity and applied loads.
+  void clear_loads(uint32_t a, uint32_t b) {
     const bool has_gravity = !m_.gravity.isZero(0.0);
     const double factor = mat_.density * 4.0 / 3.0 * std::numbers::pi;
-#pragma omp for schedule(static)
-    for (size_t k = 0; k < p_.size(); ++k) {
+    for (uint32_t k = a; k < b; ++k) {
       // Gravity acts on the true mass, whatever density scaling did to the inertial one.
       p_.f[k] = has_gravity ? Vec3(factor * p_.r[k] * p_.r[k] * p_.r[k] * m_.gravity) : Vec3::Zero();
       p_.t[k].setZero();
     }
-#pragma omp single
     for (const AppliedLoad& l : m_.loads) {
+      if (l.particle < a || l.particle >= b) continue;
       p_.f[l.particle] += l.force;
       p_.t[l.particle] += l.moment;
     }
@@ -111,12 +119,14 @@ private:
     }
     const ContactKinematics k = sphere_kinematics(p_.x[i], p_.r[i], p_.v[i], p_.w[i], p_.x[j],
                                                   p_.r[j], p_.v[j], p_.w[j], dt_);
-    const double kn = mat_.contact.normal_stiffness(p_.r[i], p_.r[j]);
-    Vec3 force = in_.contacts[q].update(k, kn, kn / mat_.contact.stiffness_ratio,
-                                        mat_.contact.friction, dt_);
+    const double inv_rsum = 1.0 / (p_.r[i] + p_.r[j]);
+    const double rmin = std::min(p_.r[i], p_.r[j]);
+    // kn = pi min(R)^2 E* / (R1 + R2), as LinearContactProperties::normal_stiffness.
+    const double kn = std::numbers::pi * rmin * rmin * mat_.contact.modulus * inv_rsum;
+    Vec3 force = in_.contacts[q].update(k, kn, kn * contact_inv_ratio_, mat_.contact.friction, dt_);
     Vec3 moment = Vec3::Zero();
     if (bond) {
-      const BondSection section(mat_.bond, p_.r[i], p_.r[j]);
+      const BondSection section(mat_.bond, p_.r[i], p_.r[j], inv_rsum, bond_inv_ratio_);
       const ParallelBond::Load load = bond->update(k, section, mat_.bond, dt_);
       force += load.force;
       moment = load.moment;
@@ -152,12 +162,9 @@ private:
     p_.t[k] += kin.arm_j.cross(c.force);
   }
 
-  void integrate(int tid) {
-    // Fixed chunks of particles per thread, each finding its first wall contact by search:
-    // a particle's wall contacts are then always added in list order.
-    const size_t n = p_.size();
-    const int threads = omp_get_num_threads();
-    const size_t a = n * tid / threads, b = n * (tid + 1) / threads;
+  // Particles [a, b): wall contacts (found from the first by search, so each particle's are
+  // added in list order), then the motion.
+  void integrate(size_t a, size_t b) {
     auto& wc = in_.wall_contacts;
     auto c = std::lower_bound(wc.begin(), wc.end(), static_cast<uint32_t>(a),
                               [](const WallContact& w, uint32_t k) { return w.particle < k; });
@@ -216,6 +223,7 @@ private:
   Interactions& in_;
   const Material& mat_;
   const double dt_;
+  const double contact_inv_ratio_, bond_inv_ratio_;
   std::vector<std::vector<BrokenBond>> broken_;
 };
 
