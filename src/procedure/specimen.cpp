@@ -126,11 +126,15 @@ Model make_specimen(const Material& material, const SpecimenSpec& spec, Specimen
   if (size.minCoeff() < 6.0 * rmax)
     throw std::invalid_argument("specimen: every dimension must be at least 6 largest radii");
 
-  // The box walls order the first layers of particles and leave them looser: the specimen
-  // is cut from a box larger by that layer on every side.
-  const double margin = 3.0 * rmax;
+  // The box walls order the first layers of particles and leave them looser: curved faces are
+  // cut from a box larger by that layer. Flat faces stay those the walls made, so that platens
+  // bear on all of their particles at once (a cut face is rough at the particle scale).
+  const double layer = 3.0 * rmax;
+  Vec3 margin = Vec3::Zero();
+  if (spec.shape == SpecimenShape::cylinder) margin = Vec3(layer, layer, 0.0);
+  if (spec.shape == SpecimenShape::disc) margin = Vec3(layer, 0.0, layer);
   BoxPacking pack;
-  pack.size = size + Vec3::Constant(2.0 * margin);
+  pack.size = size + 2.0 * margin;
   pack.rmin = spec.rmin;
   pack.ratio = spec.ratio;
   pack.porosity = spec.porosity;
@@ -139,12 +143,23 @@ Model make_specimen(const Material& material, const SpecimenSpec& spec, Specimen
   PackingReport packed;
   Model m = pack_box(material, pack, &packed, progress);
   Particles& p = m.particles;
-  for (Vec3& x : p.x) x -= Vec3::Constant(margin);
+  // The walls moved to carry the isotropic stress: the flat faces are where they stopped.
+  const Vec3 shift = margin + 0.5 * (packed.box - pack.size);
+  for (int a = 0; a < 3; ++a)
+    if (margin[a] == 0.0) size[a] = packed.box[a];
+  for (Vec3& x : p.x) x -= shift;
   p.x0 = p.x;
   p.x_ref = p.x;
 
   // Locked-in stress of the packing, measured where the specimen's core will be.
-  const Vec3 core_lo = Vec3::Constant(2.0 * rmax), core_hi = size - Vec3::Constant(2.0 * rmax);
+  Vec3 core_lo = Vec3::Constant(2.0 * rmax), core_hi = size - Vec3::Constant(2.0 * rmax);
+  if (spec.shape != SpecimenShape::box) {
+    // The largest box inside the cylinder or disc, away from its faces.
+    const double half = 0.5 * size.x() / std::sqrt(2.0) - 2.0 * rmax;
+    const Vec3 c = 0.5 * size;
+    for (int a : {0, spec.shape == SpecimenShape::cylinder ? 1 : 2})
+      core_lo[a] = c[a] - half, core_hi[a] = c[a] + half;
+  }
   const double locked_in = mean_contact_stress(m, core_lo, core_hi);
 
   std::vector<bool> keep(p.size());

@@ -1,0 +1,150 @@
+#include "procedure/calibration.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "solve/neighbors.hpp"
+
+namespace rj {
+
+void check_targets(const CalibrationTargets& t) {
+  if (!(t.ucs > 0.0)) throw std::invalid_argument("target UCS must be positive");
+  if (!(t.young > 0.0)) throw std::invalid_argument("target Young's modulus must be positive");
+  // A bonded-particle model with linear contacts reaches Poisson's ratios from about 0 to 0.35
+  // whatever its stiffness ratio; beyond that no micro-property set gets there.
+  if (!(t.poisson > 0.0 && t.poisson < 0.35))
+    throw std::invalid_argument("target Poisson's ratio must lie in (0, 0.35): a bonded-particle "
+                                "model cannot reach more");
+  if (t.tensile && !(*t.tensile > 0.0))
+    throw std::invalid_argument("target tensile strength must be positive");
+  if (t.tensile && !(*t.tensile < t.ucs))
+    throw std::invalid_argument("target tensile strength must be below the target UCS");
+}
+
+MaterialFile with_parameters(const MaterialFile& start, double modulus, double stiffness_ratio,
+                             double tensile_mean, double shear_mean) {
+  MaterialFile m = start;
+  Material& t = m.material;
+  const ParallelBondProperties& b0 = start.material.bond;
+  t.contact.modulus = t.bond.modulus = modulus;
+  t.contact.stiffness_ratio = t.bond.stiffness_ratio = stiffness_ratio;
+  t.bond.tensile_mean = tensile_mean;
+  t.bond.tensile_std =
+      b0.tensile_mean > 0.0 ? b0.tensile_std * tensile_mean / b0.tensile_mean : 0.0;
+  t.bond.shear_mean = shear_mean;
+  t.bond.shear_std = b0.shear_mean > 0.0 ? b0.shear_std * shear_mean / b0.shear_mean : 0.0;
+  return m;
+}
+
+Model rematerial(const Model& specimen, const Material& from, const Material& to) {
+  Model m = specimen;
+  const double ft =
+      from.bond.tensile_mean > 0.0 ? to.bond.tensile_mean / from.bond.tensile_mean : 1.0;
+  const double fs = from.bond.shear_mean > 0.0 ? to.bond.shear_mean / from.bond.shear_mean : 1.0;
+  for (ParallelBond& b : m.bonds) {
+    b.tensile_strength *= ft;
+    b.shear_strength *= fs;
+    b.normal_force = b.twist_moment = 0.0;
+    b.shear_force.setZero();
+    b.bending_moment.setZero();
+  }
+  m.material = to;
+  m.interactions = Interactions{};
+  invalidate_neighbors(m);
+  return m;
+}
+
+namespace {
+
+double rel_error(double value, double target) {
+  return std::abs(value - target) / target;
+}
+
+} // namespace
+
+CalibrationResult calibrate(const MaterialFile& start, const Model& cylinder, const Model* disc,
+                            const CalibrationSpec& spec,
+                            const std::function<void(const CalibrationRow&)>& on_row,
+                            const Progress& progress) {
+  const CalibrationTargets& t = spec.targets;
+  check_targets(t);
+  if (t.tensile && !disc) throw std::invalid_argument("a tensile target needs a disc specimen");
+  if (spec.max_iterations < 1)
+    throw std::invalid_argument("the maximum number of iterations must be at least 1");
+  if (!(spec.tolerance > 0.0)) throw std::invalid_argument("the tolerance must be positive");
+
+  CalibrationResult out;
+  const Material& base = cylinder.material;
+  double modulus = start.material.contact.modulus;
+  double kappa = start.material.contact.stiffness_ratio;
+  double tensile = start.material.bond.tensile_mean;
+  double shear = start.material.bond.shear_mean;
+  double prev_kappa = 0.0, prev_poisson = 0.0;
+  double best_error = 1e300;
+  for (int it = 1; it <= spec.max_iterations; ++it) {
+    const MaterialFile trial = with_parameters(start, modulus, kappa, tensile, shear);
+    const UcsResult ucs = run_ucs(rematerial(cylinder, base, trial.material), spec.test, progress);
+    CalibrationRow row;
+    row.iteration = it;
+    row.modulus = modulus, row.stiffness_ratio = kappa, row.tensile_mean = tensile,
+    row.shear_mean = shear;
+    row.ucs = ucs.ucs, row.young = ucs.young_secant, row.poisson = ucs.poisson;
+    if (t.tensile) {
+      row.tensile =
+          run_brazilian(rematerial(*disc, disc->material, trial.material), spec.test, progress)
+              .tensile_strength;
+    }
+    row.worst_error = std::max({rel_error(row.ucs, t.ucs), rel_error(row.young, t.young),
+                                rel_error(row.poisson, t.poisson)});
+    if (t.tensile) row.worst_error = std::max(row.worst_error, rel_error(row.tensile, *t.tensile));
+    out.rows.push_back(row);
+    if (on_row) on_row(row);
+    if (row.worst_error < best_error) {
+      best_error = row.worst_error;
+      out.best = trial;
+      out.best_row = row;
+    }
+    if (row.worst_error <= spec.tolerance) {
+      out.converged = true;
+      out.message = "converged in " + std::to_string(it) + " iterations";
+      return out;
+    }
+    if (!(row.young > 0.0 && row.ucs > 0.0 && row.poisson > 0.0))
+      throw std::runtime_error(
+          "calibration: the simulated test gave no positive modulus, strength "
+          "or Poisson's ratio; the specimen is too small or the start too far off");
+    // E is nearly proportional to Ec = Eb, the UCS to the bond strengths.
+    modulus *= t.young / row.young;
+    // Poisson's ratio rises with kappa, not proportionally: secant on the last two points.
+    double next_kappa = kappa * t.poisson / row.poisson;
+    if (prev_kappa > 0.0 && std::abs(row.poisson - prev_poisson) > 1e-4) {
+      const double slope = (row.poisson - prev_poisson) / (kappa - prev_kappa);
+      if (slope > 0.0) next_kappa = kappa + (t.poisson - row.poisson) / slope;
+    }
+    next_kappa = std::clamp(next_kappa, std::max(1.0, 0.5 * kappa), 2.0 * kappa);
+    prev_kappa = kappa, prev_poisson = row.poisson;
+    if (next_kappa >= 20.0)
+      throw std::runtime_error("calibration: Poisson's ratio " + std::to_string(t.poisson) +
+                               " is out of reach (stiffness ratio would exceed 20)");
+    kappa = next_kappa;
+    const double ucs_factor = t.ucs / row.ucs;
+    if (t.tensile) {
+      // The Brazilian strength follows the tensile bond strength; the UCS both.
+      const double tensile_factor = *t.tensile / row.tensile;
+      tensile *= tensile_factor;
+      shear *= ucs_factor * ucs_factor / tensile_factor;
+    } else {
+      tensile *= ucs_factor;
+      shear *= ucs_factor;
+    }
+  }
+  std::ostringstream msg;
+  msg << "not converged in " << spec.max_iterations << " iterations; best worst-case error "
+      << 100.0 * best_error << "% at iteration " << out.best_row.iteration;
+  out.message = msg.str();
+  return out;
+}
+
+} // namespace rj

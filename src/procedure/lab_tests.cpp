@@ -1,0 +1,201 @@
+#include "procedure/lab_tests.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "solve/cycle.hpp"
+#include "solve/neighbors.hpp"
+
+namespace rj {
+namespace {
+
+struct Extent {
+  Vec3 lo, hi;
+};
+
+Extent extent(const Particles& p) {
+  Extent e{Vec3::Constant(1e300), Vec3::Constant(-1e300)};
+  for (size_t k = 0; k < p.size(); ++k) {
+    e.lo = e.lo.cwiseMin(p.x[k] - Vec3::Constant(p.r[k]));
+    e.hi = e.hi.cwiseMax(p.x[k] + Vec3::Constant(p.r[k]));
+  }
+  return e;
+}
+
+// Platens on the z ends, closing together at strain_per_step of the height per step.
+void add_platens(Model& m, const Extent& e, double area, double strain_per_step) {
+  m.walls.clear();
+  Wall bottom = Wall::plane("z-", Vec3(0, 0, e.lo.z()), Vec3::UnitZ());
+  Wall top = Wall::plane("z+", Vec3(0, 0, e.hi.z()), -Vec3::UnitZ());
+  bottom.area = top.area = area;
+  m.walls = {bottom, top};
+  m.interactions = Interactions{};
+  rebuild_neighbors(m, true);
+  const double speed = 0.5 * strain_per_step * (e.hi.z() - e.lo.z()) / m.dt;
+  m.walls[0].velocity = Vec3(0, 0, speed);
+  m.walls[1].velocity = Vec3(0, 0, -speed);
+}
+
+void count_cracks(const Model& m, CurvePoint& c) {
+  c.tensile_cracks = c.shear_cracks = 0;
+  for (const Crack& k : m.cracks)
+    (k.mode == CrackMode::tension ? c.tensile_cracks : c.shear_cracks)++;
+}
+
+double platen_force(const Model& m) {
+  return 0.5 * (-m.walls[0].force.dot(m.walls[0].normal) - m.walls[1].force.dot(m.walls[1].normal));
+}
+
+// Loads until past the peak; the callback fills one curve row.
+template <class Row>
+int64_t load_to_failure(Model& m, const CompressionTestSpec& spec, std::vector<CurvePoint>& curve,
+                        const Row& row, const Progress& progress) {
+  if (!(spec.strain_per_step > 0.0) || spec.record_every < 1)
+    throw std::invalid_argument(
+        "lab test: the strain per step and the record interval must be positive");
+  const double h0 = m.walls[1].point.z() - m.walls[0].point.z();
+  double peak = 0.0;
+  int64_t steps = 0;
+  for (;;) {
+    cycle(m, spec.record_every);
+    steps += spec.record_every;
+    CurvePoint c;
+    c.axial_strain = (h0 - (m.walls[1].point.z() - m.walls[0].point.z())) / h0;
+    c.force = platen_force(m);
+    row(c);
+    count_cracks(m, c);
+    curve.push_back(c);
+    peak = std::max(peak, c.axial_stress);
+    if (peak > 0.0 && c.axial_stress < spec.stop_fraction * peak) break;
+    if (c.axial_strain >= spec.max_strain) break;
+    if (progress && curve.size() % 100 == 0) {
+      std::ostringstream msg;
+      msg << "strain " << c.axial_strain << ", stress " << c.axial_stress << " Pa, cracks "
+          << m.cracks.size();
+      progress(msg.str());
+    }
+  }
+  return steps;
+}
+
+size_t peak_index(const std::vector<CurvePoint>& curve) {
+  size_t best = 0;
+  for (size_t k = 1; k < curve.size(); ++k)
+    if (curve[k].axial_stress > curve[best].axial_stress) best = k;
+  return best;
+}
+
+// Strain (and lateral strain) where the rising branch first reaches the stress s.
+CurvePoint at_stress(const std::vector<CurvePoint>& curve, size_t peak, double s) {
+  CurvePoint prev;
+  for (size_t k = 0; k <= peak; ++k) {
+    const CurvePoint& c = curve[k];
+    if (c.axial_stress >= s) {
+      const double t = c.axial_stress > prev.axial_stress
+                           ? (s - prev.axial_stress) / (c.axial_stress - prev.axial_stress)
+                           : 1.0;
+      CurvePoint out;
+      out.axial_stress = s;
+      out.axial_strain = prev.axial_strain + t * (c.axial_strain - prev.axial_strain);
+      out.lateral_strain = prev.lateral_strain + t * (c.lateral_strain - prev.lateral_strain);
+      return out;
+    }
+    prev = c;
+  }
+  return curve[peak];
+}
+
+} // namespace
+
+UcsResult run_ucs(Model m, const CompressionTestSpec& spec, const Progress& progress) {
+  Particles& p = m.particles;
+  if (p.size() < 10) throw std::invalid_argument("UCS: the specimen has fewer than 10 particles");
+  const Extent e = extent(p);
+  UcsResult out;
+  out.diameter = 0.5 * ((e.hi.x() - e.lo.x()) + (e.hi.y() - e.lo.y()));
+  out.height = e.hi.z() - e.lo.z();
+  const Vec3 axis_point = 0.5 * (e.lo + e.hi);
+  const double area = 0.25 * std::numbers::pi * out.diameter * out.diameter;
+  add_platens(m, e, area, spec.strain_per_step);
+
+  // Lateral strain from the radial displacement of the particles on the mantle of the middle
+  // half of the height, where the platens' friction-free ends do not reach.
+  const double rmax = *std::max_element(p.r.begin(), p.r.end());
+  std::vector<uint32_t> mantle_ids;
+  std::vector<double> rho0;
+  for (size_t k = 0; k < p.size(); ++k) {
+    const Vec3 d = p.x[k] - axis_point;
+    const double rho = std::hypot(d.x(), d.y());
+    if (rho > 0.5 * out.diameter - 2.5 * rmax && std::abs(d.z()) < 0.25 * out.height) {
+      mantle_ids.push_back(p.id[k]);
+      rho0.push_back(rho);
+    }
+  }
+  if (mantle_ids.empty()) throw std::invalid_argument("UCS: no particles on the specimen's mantle");
+  std::vector<uint32_t> index_of_id;
+  auto row = [&](CurvePoint& c) {
+    c.axial_stress = c.force / area;
+    // Particles are reordered at neighbour builds: find the mantle particles by id.
+    index_of_id.assign(*std::max_element(p.id.begin(), p.id.end()) + 1, UINT32_MAX);
+    for (size_t k = 0; k < p.size(); ++k) index_of_id[p.id[k]] = static_cast<uint32_t>(k);
+    double sum = 0.0;
+    for (size_t n = 0; n < mantle_ids.size(); ++n) {
+      const Vec3 d = p.x[index_of_id[mantle_ids[n]]] - axis_point;
+      sum += (std::hypot(d.x(), d.y()) - rho0[n]) / rho0[n];
+    }
+    c.lateral_strain = sum / static_cast<double>(mantle_ids.size());
+  };
+  out.steps = load_to_failure(m, spec, out.curve, row, progress);
+
+  const size_t peak = peak_index(out.curve);
+  out.ucs = out.curve[peak].axial_stress;
+  out.peak_strain = out.curve[peak].axial_strain;
+  out.tensile_cracks_at_peak = out.curve[peak].tensile_cracks;
+  out.shear_cracks_at_peak = out.curve[peak].shear_cracks;
+  const CurvePoint half = at_stress(out.curve, peak, 0.5 * out.ucs);
+  out.young_secant = half.axial_strain > 0.0 ? half.axial_stress / half.axial_strain : 0.0;
+  out.poisson = half.axial_strain > 0.0 ? half.lateral_strain / half.axial_strain : 0.0;
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (size_t k = 0; k <= peak; ++k) {
+    const CurvePoint& c = out.curve[k];
+    if (c.axial_stress < 0.25 * out.ucs || c.axial_stress > 0.75 * out.ucs) continue;
+    n += 1, sx += c.axial_strain, sy += c.axial_stress;
+    sxx += c.axial_strain * c.axial_strain, sxy += c.axial_strain * c.axial_stress;
+  }
+  const double den = n * sxx - sx * sx;
+  out.young_tangent = n >= 2 && den > 0.0 ? (n * sxy - sx * sy) / den : out.young_secant;
+  return out;
+}
+
+BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Progress& progress) {
+  Particles& p = m.particles;
+  if (p.size() < 10)
+    throw std::invalid_argument("Brazilian test: the disc has fewer than 10 particles");
+  const Extent e = extent(p);
+  BrazilianResult out;
+  out.diameter = 0.5 * ((e.hi.x() - e.lo.x()) + (e.hi.z() - e.lo.z()));
+  out.thickness = e.hi.y() - e.lo.y();
+  const double area = out.diameter * out.thickness;
+  add_platens(m, e, area, spec.strain_per_step);
+  auto row = [&](CurvePoint& c) { c.axial_stress = c.force / area; };
+  out.steps = load_to_failure(m, spec, out.curve, row, progress);
+  const size_t peak = peak_index(out.curve);
+  out.peak_force = out.curve[peak].force;
+  out.tensile_strength = 2.0 * out.peak_force / (std::numbers::pi * out.diameter * out.thickness);
+  return out;
+}
+
+std::string curve_csv(const std::vector<CurvePoint>& curve) {
+  std::ostringstream out;
+  out.precision(9);
+  out << "axial_strain,axial_stress_pa,lateral_strain,platen_force_n,tensile_cracks,shear_cracks\n";
+  for (const CurvePoint& c : curve)
+    out << c.axial_strain << ',' << c.axial_stress << ',' << c.lateral_strain << ',' << c.force
+        << ',' << c.tensile_cracks << ',' << c.shear_cracks << '\n';
+  return out.str();
+}
+
+} // namespace rj

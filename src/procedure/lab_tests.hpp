@@ -1,0 +1,59 @@
+#pragma once
+// Simulated laboratory tests on bonded specimens: unconfined compression (UCS) of a cylinder
+// and the Brazilian test of a disc, both between rigid platens closing at a constant strain
+// rate slow enough to be quasi-static.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "model/model.hpp"
+#include "procedure/pack.hpp"
+
+namespace rj {
+
+struct CompressionTestSpec {
+  double strain_per_step = 2e-6; // axial strain the platens impose per time step (both together)
+  double stop_fraction = 0.7;    // stop once past the peak and below this fraction of it
+  double max_strain = 0.05;      // stop at this axial strain whatever happens
+  int record_every = 20;         // steps between rows of the curve
+};
+
+struct CurvePoint {
+  double axial_strain = 0.0;   // compression positive
+  double axial_stress = 0.0;   // Pa, compression positive (Brazilian: the platen force / (D t))
+  double lateral_strain = 0.0; // extension positive (UCS only)
+  double force = 0.0;          // N on the platens (mean of both)
+  size_t tensile_cracks = 0, shear_cracks = 0;
+};
+
+struct UcsResult {
+  double ucs = 0.0; // Pa, the peak axial stress
+  double peak_strain = 0.0;
+  double young_secant = 0.0;  // Pa, at 50% of the peak
+  double young_tangent = 0.0; // Pa, least-squares slope between 25% and 75% of the peak
+  double poisson = 0.0;       // lateral / axial strain at 50% of the peak
+  size_t tensile_cracks_at_peak = 0, shear_cracks_at_peak = 0;
+  std::vector<CurvePoint> curve;
+  int64_t steps = 0;
+  double diameter = 0.0, height = 0.0; // m, of the specimen
+};
+
+struct BrazilianResult {
+  double tensile_strength = 0.0; // Pa: 2 F / (pi D t) at the peak force
+  double peak_force = 0.0;       // N
+  std::vector<CurvePoint> curve;
+  int64_t steps = 0;
+  double diameter = 0.0, thickness = 0.0; // m
+};
+
+// Unconfined compression of a cylinder (axis z) between two platens placed on its ends.
+UcsResult run_ucs(Model specimen, const CompressionTestSpec& spec, const Progress& progress = {});
+
+// A disc (axis y) loaded across its diameter along z.
+BrazilianResult run_brazilian(Model specimen, const CompressionTestSpec& spec,
+                              const Progress& progress = {});
+
+// The curve as CSV text (header, SI units).
+std::string curve_csv(const std::vector<CurvePoint>& curve);
+
+} // namespace rj
