@@ -24,10 +24,13 @@ struct ContactKinematics {
     return (velocity - velocity.dot(normal) * normal) * dt;
   }
   // Carries a vector stored in the old contact plane into the new one.
+  // Written out in scalars: GCC's code for the Eigen expression stalls on store forwarding.
   Vec3 rotate_with_plane(const Vec3& a) const {
-    Vec3 b = a + turn.cross(a);
-    b -= b.dot(normal) * normal;
-    return b;
+    const double bx = a.x() + turn.y() * a.z() - turn.z() * a.y();
+    const double by = a.y() + turn.z() * a.x() - turn.x() * a.z();
+    const double bz = a.z() + turn.x() * a.y() - turn.y() * a.x();
+    const double d = bx * normal.x() + by * normal.y() + bz * normal.z();
+    return Vec3(bx - d * normal.x(), by - d * normal.y(), bz - d * normal.z());
   }
 };
 
@@ -39,16 +42,28 @@ inline ContactKinematics sphere_kinematics(const Vec3& xi, double ri, const Vec3
   const Vec3 d = xj - xi;
   const double dist = d.norm();
   const double inv_dist = 1.0 / dist;
-  k.normal = d * inv_dist;
+  const double nx = d.x() * inv_dist, ny = d.y() * inv_dist, nz = d.z() * inv_dist;
+  k.normal = Vec3(nx, ny, nz);
   k.gap = dist - ri - rj;
-  k.arm_i = (ri + 0.5 * k.gap) * k.normal;
+  const double ai = ri + 0.5 * k.gap, aj = dist - ai;
+  k.arm_i = Vec3(ai * nx, ai * ny, ai * nz);
+  k.arm_j = Vec3(-aj * nx, -aj * ny, -aj * nz);
   k.point = xi + k.arm_i;
-  k.arm_j = k.point - xj;
-  k.velocity = (vj + wj.cross(k.arm_j)) - (vi + wi.cross(k.arm_i));
+  // Velocity of j relative to i at the contact point: (vj + wj x arm_j) - (vi + wi x arm_i),
+  // with arm_i = ai n and arm_j = -aj n. (Scalars: GCC's code for the Eigen expression
+  // stalls on store forwarding.)
+  const double wx = -aj * wj.x() - ai * wi.x(), wy = -aj * wj.y() - ai * wi.y(),
+               wz = -aj * wj.z() - ai * wi.z(); // (w x n) summed with the arms' lengths
+  const double dvx = vj.x() - vi.x(), dvy = vj.y() - vi.y(), dvz = vj.z() - vi.z();
+  k.velocity = Vec3(dvx + wy * nz - wz * ny, dvy + wz * nx - wx * nz, dvz + wx * ny - wy * nx);
   k.spin = wj - wi;
   // The centres moved by the current velocities during the last step, so the normal turned
-  // by n x (vj - vi) dt / d (first order), without storing the old normal.
-  k.turn = (k.normal.cross(vj - vi) * inv_dist + 0.5 * (wi + wj).dot(k.normal) * k.normal) * dt;
+  // by n x (vj - vi) dt / d (first order), without storing the old normal; the contact
+  // plane also spins with the pair's mean spin about the normal.
+  const double spin_n = 0.5 * ((wi.x() + wj.x()) * nx + (wi.y() + wj.y()) * ny + (wi.z() + wj.z()) * nz);
+  const double c = dt * inv_dist, e = dt * spin_n;
+  k.turn = Vec3((ny * dvz - nz * dvy) * c + e * nx, (nz * dvx - nx * dvz) * c + e * ny,
+                (nx * dvy - ny * dvx) * c + e * nz);
   return k;
 }
 

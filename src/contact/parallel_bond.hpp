@@ -86,17 +86,19 @@ struct ParallelBond {
     twist_moment -= s.ks * s.polar * dtheta_t;
     bending_moment -= s.kn * s.inertia * (dtheta - dtheta_t * k.normal);
 
-    // The edge-stress criteria multiplied through by the area (A/I = 4/R^2, A/J = 2/R^2),
-    // which saves the divisions in this hot loop.
-    const double inv_radius = 1.0 / s.radius;
-    const double tension_times_area = normal_force + 4.0 * bending_moment.norm() * inv_radius;
-    const double shear_times_area = shear_force.norm() + 2.0 * std::abs(twist_moment) * inv_radius;
-    const double shear_limit_times_area =
+    // The edge-stress criteria multiplied through by the area and the radius
+    // (A/I = 4/R^2, A/J = 2/R^2) and squared where both sides are positive: no division and
+    // no square root in this hot loop, the same decisions as sigma >= sigma_c, tau >= tau_c.
+    const double tension_margin = s.radius * (tensile_strength * s.area - normal_force);
+    const double shear_limit_area =
         p.coulomb ? shear_strength * s.area - normal_force * std::tan(p.friction_angle)
                   : shear_strength * s.area;
-    if (tension_times_area >= tensile_strength * s.area) {
+    const double shear_margin = s.radius * shear_limit_area - 2.0 * std::abs(twist_moment);
+    if (tension_margin <= 0.0 ||
+        16.0 * bending_moment.squaredNorm() >= tension_margin * tension_margin) {
       break_as(CrackMode::tension);
-    } else if (shear_times_area >= shear_limit_times_area) {
+    } else if (shear_margin <= 0.0 ||
+               s.radius * s.radius * shear_force.squaredNorm() >= shear_margin * shear_margin) {
       break_as(CrackMode::shear);
     }
     if (!intact()) return {Vec3::Zero(), Vec3::Zero()};
