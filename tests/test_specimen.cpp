@@ -188,6 +188,16 @@ TEST(Ucs, YoungModulusFollowsEcNotStrength) {
   EXPECT_NEAR(strong.ucs / base.ucs, 2.0, 0.3);
 }
 
+TEST(Ucs, QuasiStaticAtTheDefaultRate) {
+  const Shared& s = shared();
+  CompressionTestSpec slow;
+  slow.strain_per_step = 0.5 * CompressionTestSpec{}.strain_per_step;
+  const UcsResult base = run_ucs(s.cylinder, CompressionTestSpec{});
+  const UcsResult half = run_ucs(s.cylinder, slow);
+  EXPECT_NEAR(half.ucs / base.ucs, 1.0, 0.02);
+  EXPECT_NEAR(half.young_secant / base.young_secant, 1.0, 0.02);
+}
+
 TEST(Calibration, ConvergesOnASmallCase) {
   const Shared& s = shared();
   // Targets from the specimen itself with other micro-properties: reachable by construction.

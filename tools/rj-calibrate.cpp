@@ -44,9 +44,10 @@ int main(int argc, char** argv) {
                                           "smallest particle radius")(
         "ratio", po::value<double>()->default_value(1.66), "largest / smallest radius")(
         "seed", po::value<unsigned long>()->default_value(1), "random seed of the specimens")(
-        "strain-per-step", po::value<double>()->default_value(2e-6),
-        "platen strain per time step")("test", po::value<std::string>(),
-                                       "run one test instead: ucs or brazilian (needs --specimen)")(
+        "strain-per-step", po::value<double>()->default_value(2.5e-7),
+        "platen strain per time step (halving it changes the UCS by 1.4%)")(
+        "test", po::value<std::string>(),
+        "run one test instead: ucs or brazilian (needs --specimen)")(
         "specimen", po::value<std::string>(), "specimen file for --test")(
         "csv", po::value<std::string>(), "stress-strain curve of --test")(
         "threads", po::value<int>()->default_value(0), "OpenMP threads (0: default)")(
