@@ -57,7 +57,7 @@ int64_t load_to_failure(Model& m, const CompressionTestSpec& spec, std::vector<C
     throw std::invalid_argument(
         "lab test: the strain per step and the record interval must be positive");
   const double h0 = m.walls[1].point.z() - m.walls[0].point.z();
-  double peak = 0.0;
+  double peak = 0.0, peak_strain = 0.0;
   int64_t steps = 0;
   for (;;) {
     cycle(m, spec.record_every);
@@ -68,8 +68,13 @@ int64_t load_to_failure(Model& m, const CompressionTestSpec& spec, std::vector<C
     row(c);
     count_cracks(m, c);
     curve.push_back(c);
-    peak = std::max(peak, c.axial_stress);
-    if (peak > 0.0 && c.axial_stress < spec.stop_fraction * peak) break;
+    if (c.axial_stress > peak) peak = c.axial_stress, peak_strain = c.axial_strain;
+    // A drop right after a peak may be a grain crushed under a platen, after which the load
+    // climbs again (the Brazilian disc bears on one or two particles): failure is a drop that
+    // lasts.
+    if (peak > 0.0 && c.axial_stress < spec.stop_fraction * peak &&
+        c.axial_strain > spec.stop_strain_factor * peak_strain)
+      break;
     if (c.axial_strain >= spec.max_strain) break;
     if (progress && curve.size() % 100 == 0) {
       std::ostringstream msg;
@@ -180,8 +185,13 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
   out.thickness = e.hi.y() - e.lo.y();
   const double area = out.diameter * out.thickness;
   add_platens(m, e, area, spec.strain_per_step);
+  // Frictionless platens let a disc loaded a little off its diameter roll and slide out from
+  // between them; the jaws of a Brazilian test hold it.
+  for (Wall& w : m.walls) w.friction = 0.5;
   auto row = [&](CurvePoint& c) { c.axial_stress = c.force / area; };
-  out.steps = load_to_failure(m, spec, out.curve, row, progress);
+  CompressionTestSpec disc_spec = spec;
+  disc_spec.stop_strain_factor = std::max(spec.stop_strain_factor, 3.0);
+  out.steps = load_to_failure(m, disc_spec, out.curve, row, progress);
   const size_t peak = peak_index(out.curve);
   out.peak_force = out.curve[peak].force;
   out.tensile_strength = 2.0 * out.peak_force / (std::numbers::pi * out.diameter * out.thickness);

@@ -14,6 +14,8 @@ namespace rj {
 struct CompressionTestSpec {
   double strain_per_step = 2.5e-7; // axial strain the platens impose per time step (both together)
   double stop_fraction = 0.7;      // stop once past the peak and below this fraction of it
+  double stop_strain_factor = 1.2; // ... and past this multiple of the peak's strain
+                                   // (the Brazilian test uses at least 3)
   double max_strain = 0.05;        // stop at this axial strain whatever happens
   int record_every = 20;           // steps between rows of the curve
 };
