@@ -1,6 +1,9 @@
 // rj-bench: times the solver on a bonded dense packing under uniaxial compression and prints
 // one JSON line.
 #include <cstdio>
+#include <fstream>
+#include <malloc.h>
+#include <string>
 #include <iostream>
 #include <sys/resource.h>
 
@@ -15,9 +18,12 @@ int main(int argc, char** argv) {
                        "number of particles in the packing (about; floaters are removed)")(
         "steps", po::value<long>()->default_value(2000), "timed compression steps")(
         "threads", po::value<int>()->default_value(0), "OpenMP threads (0: OMP_NUM_THREADS or all cores)")(
-        "bond-gap", po::value<double>()->default_value(0.3),
+        "bond-gap", po::value<double>()->default_value(0.6),
         "bonding gap tolerance as a fraction of the smallest radius (sets the coordination)")(
         "seed", po::value<unsigned long>()->default_value(1), "random seed of the packing")(
+        "packing", po::value<std::string>(),
+        "state file (.vtp) of the bonded packing: loaded if it exists, else made and saved there "
+        "(repeated runs skip the genesis)")(
         "quiet,q", "no progress on stderr");
     po::variables_map vm;
     if (!rj::cli::parse(argc, argv, "rj-bench",
@@ -35,6 +41,13 @@ int main(int argc, char** argv) {
     if (spec.particles < 100) throw std::invalid_argument("--particles must be at least 100");
     if (spec.steps < 1) throw std::invalid_argument("--steps must be at least 1");
     if (spec.threads < 0) throw std::invalid_argument("--threads must not be negative");
+    if (vm.count("packing")) spec.packing_file = vm["packing"].as<std::string>();
+    // Peak memory of the timed loop alone: hand freed genesis memory back, reset the
+    // high-water mark (Linux: clear_refs 5), read VmHWM afterwards.
+    spec.before_timing = [] {
+      malloc_trim(0);
+      std::ofstream("/proc/self/clear_refs") << "5";
+    };
     const bool quiet = vm.count("quiet") > 0;
     const rj::BenchmarkResult r = rj::run_benchmark(spec, [&](const std::string& s) {
       if (!quiet) rj::cli::info("rj-bench", s);
@@ -42,14 +55,19 @@ int main(int argc, char** argv) {
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     const long rss = usage.ru_maxrss * 1024L;
+    long loop_rss = -1;
+    std::ifstream status("/proc/self/status");
+    for (std::string line; std::getline(status, line);)
+      if (line.rfind("VmHWM:", 0) == 0) loop_rss = std::stol(line.substr(6)) * 1024L;
     std::printf("{\"particles\": %zu, \"bonds_per_particle\": %.4f, \"coordination\": %.3f, "
                 "\"pairs_per_particle\": %.3f, \"steps\": %ld, \"threads\": %d, \"genesis_s\": %.3f, "
                 "\"wall_s\": %.4f, \"particle_steps_per_s\": %.4g, \"peak_rss_bytes\": %ld, "
-                "\"bytes_per_particle\": %.1f, \"neighbor_builds\": %ld, \"cracks\": %zu, "
+                "\"loop_peak_rss_bytes\": %ld, \"loop_bytes_per_particle\": %.1f, "
+                "\"neighbor_builds\": %ld, \"cracks\": %zu, "
                 "\"axial_stress_pa\": %.5g}\n",
                 r.particles, r.bonds_per_particle, r.coordination, r.pairs_per_particle,
                 static_cast<long>(r.steps), r.threads, r.genesis_s, r.wall_s,
-                r.particle_steps_per_s, rss, static_cast<double>(rss) / r.particles,
+                r.particle_steps_per_s, rss, loop_rss, static_cast<double>(loop_rss) / r.particles,
                 static_cast<long>(r.neighbor_builds), r.cracks, r.axial_stress_pa);
     return 0;
   });

@@ -1,9 +1,11 @@
 #include "procedure/benchmark.hpp"
 
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <omp.h>
 
+#include "io/model_state.hpp"
 #include "procedure/bonding.hpp"
 #include "procedure/compression.hpp"
 #include "solve/cycle.hpp"
@@ -40,18 +42,25 @@ BenchmarkResult run_benchmark(const BenchmarkSpec& spec, const Progress& progres
   pack.seed = spec.seed;
   const double porosity = pack.porosity;
   const double rmax = pack.rmin * pack.ratio;
-  const double edge =
-      std::cbrt(static_cast<double>(spec.particles) * mean_sphere_volume(pack.rmin, rmax) /
-                (1.0 - porosity));
+  const double edge = std::cbrt(static_cast<double>(spec.particles) *
+                                mean_sphere_volume(pack.rmin, rmax) / (1.0 - porosity));
   pack.size = Vec3(edge, edge, 2.0 * edge) / std::cbrt(2.0);
-  Model m = pack_box(benchmark_material(), pack, nullptr, progress);
-  install_bonds(m, spec.bond_gap * pack.rmin);
+  Model m;
+  if (!spec.packing_file.empty() && std::filesystem::exists(spec.packing_file)) {
+    m = load_model(spec.packing_file);
+    if (progress) progress("loaded the bonded packing " + spec.packing_file);
+  } else {
+    m = pack_box(benchmark_material(), pack, nullptr, progress);
+    install_bonds(m, spec.bond_gap * pack.rmin);
+    if (!spec.packing_file.empty()) save_model(spec.packing_file, m);
+  }
   // Quasi-static: an axial strain of 1e-7 per step.
   start_platen_compression(m, 1e-7);
   const auto t1 = std::chrono::steady_clock::now();
   out.genesis_s = std::chrono::duration<double>(t1 - t0).count();
   if (progress) progress("genesis done; timing the compression");
 
+  if (spec.before_timing) spec.before_timing();
   int64_t builds = 0;
   const int64_t first_build = m.last_build_step;
   for (int64_t s = 0; s < spec.steps; ++s) {

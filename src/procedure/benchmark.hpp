@@ -1,6 +1,7 @@
 #pragma once
 // The engine benchmark: a bonded dense random packing compressed uniaxially between platens.
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "procedure/pack.hpp"
@@ -12,8 +13,10 @@ struct BenchmarkSpec {
   int64_t steps = 2000;
   int threads = 0; // 0: OpenMP's default
   double ratio = 1.66;
-  double bond_gap = 0.3; // bonding gap tolerance, as a fraction of rmin
+  double bond_gap = 0.6; // bonding gap tolerance, as a fraction of rmin (coordination about 9)
   uint64_t seed = 1;
+  std::string packing_file; // if set: load the bonded packing from it, or make and save it there
+  std::function<void()> before_timing; // called just before the timed loop (measurements)
 };
 
 struct BenchmarkResult {
@@ -24,10 +27,10 @@ struct BenchmarkResult {
   int64_t steps = 0;
   int threads = 0;
   double genesis_s = 0.0;
-  double wall_s = 0.0;             // the timed compression loop only
+  double wall_s = 0.0; // the timed compression loop only
   double particle_steps_per_s = 0.0;
   size_t cracks = 0;
-  double axial_stress_pa = 0.0;    // on the top platen at the end
+  double axial_stress_pa = 0.0; // on the top platen at the end
   int64_t neighbor_builds = 0;
 };
 
