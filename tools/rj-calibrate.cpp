@@ -1,6 +1,7 @@
 // rj-calibrate: tunes a material file's micro-properties until simulated UCS and Brazilian
 // tests match lab values; with --test it runs one lab test on a specimen file instead.
 #include <cstdio>
+#include <filesystem>
 #include <omp.h>
 #include <sstream>
 
@@ -11,6 +12,17 @@
 #include "procedure/calibration.hpp"
 
 namespace {
+
+// Refuses an output in a missing directory before any work is done, so that a long run never
+// ends with half of its outputs written.
+void require_output_dir(const rj::cli::po::variables_map& vm, const char* option) {
+  if (!vm.count(option)) return;
+  const std::filesystem::path p(vm[option].as<std::string>());
+  const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : ".";
+  if (!std::filesystem::is_directory(dir))
+    throw std::invalid_argument(std::string("--") + option + ": directory " + dir.string() +
+                                " does not exist");
+}
 
 std::string specimen_json(const rj::SpecimenSpec& s, const rj::SpecimenReport& r) {
   char buf[512];
@@ -62,6 +74,9 @@ int main(int argc, char** argv) {
             "rj-calibrate --test ucs|brazilian --specimen S.vtp [--csv CURVE.csv]",
             opts, nullptr, vm))
       return 0;
+    require_output_dir(vm, "output");
+    require_output_dir(vm, "report");
+    require_output_dir(vm, "csv");
     const int threads = vm["threads"].as<int>();
     if (threads < 0) throw std::invalid_argument("--threads must not be negative");
     if (threads > 0) omp_set_num_threads(threads);
