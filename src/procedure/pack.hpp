@@ -1,8 +1,8 @@
 #pragma once
 // PFC-style genesis of a dense random packing in a box of rigid walls: particles placed at
 // random at a fraction of their size, radii expanded in stages to the target porosity with
-// frictionless contacts, then all radii shrunk together until the walls feel the requested
-// isotropic stress in equilibrium, floaters removed.
+// frictionless contacts, then the walls servo-controlled until they feel the requested
+// isotropic stress (the box grows; PackingReport::box has its final edges), floaters removed.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -15,8 +15,8 @@ struct BoxPacking {
   Vec3 size = Vec3::Constant(0.01); // box edges (m); the box spans [0, size]
   double rmin = 2.5e-4;             // m
   double ratio = 1.66;              // rmax / rmin
-  double porosity = 0.36;           // porosity the radius expansion reaches, before the radii
-                                    // shrink to the isotropic stress (dense: past jamming)
+  double porosity = 0.36;           // porosity the radius expansion reaches in the box, before
+                                    // the walls back off to the isotropic stress
   uint64_t seed = 1;
   double initial_scale = 0.5; // radii at placement, as a fraction of the final ones
   int expansion_stages = 20;
