@@ -10,7 +10,21 @@
 #include "common/cli.hpp"
 #include "procedure/benchmark.hpp"
 
+namespace {
+
+// A field of /proc/self/status in bytes (VmRSS, VmHWM), or -1.
+long status_bytes(const std::string& key) {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind(key + ":", 0) == 0) return std::stol(line.substr(key.size() + 1)) * 1024L;
+  return -1;
+}
+
+} // namespace
+
 int main(int argc, char** argv) {
+  // The process's own memory before any model exists: code, libraries, runtime.
+  const long baseline_rss = status_bytes("VmRSS");
   return rj::cli::run("rj-bench", [&] {
     namespace po = rj::cli::po;
     po::options_description opts("rj-bench options");
@@ -55,19 +69,18 @@ int main(int argc, char** argv) {
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     const long rss = usage.ru_maxrss * 1024L;
-    long loop_rss = -1;
-    std::ifstream status("/proc/self/status");
-    for (std::string line; std::getline(status, line);)
-      if (line.rfind("VmHWM:", 0) == 0) loop_rss = std::stol(line.substr(6)) * 1024L;
+    const long loop_rss = status_bytes("VmHWM");
     std::printf("{\"particles\": %zu, \"bonds_per_particle\": %.4f, \"coordination\": %.3f, "
                 "\"pairs_per_particle\": %.3f, \"steps\": %ld, \"threads\": %d, \"genesis_s\": %.3f, "
                 "\"wall_s\": %.4f, \"particle_steps_per_s\": %.4g, \"peak_rss_bytes\": %ld, "
-                "\"loop_peak_rss_bytes\": %ld, \"loop_bytes_per_particle\": %.1f, "
+                "\"baseline_rss_bytes\": %ld, \"loop_peak_rss_bytes\": %ld, "
+                "\"loop_bytes_per_particle\": %.1f, "
                 "\"neighbor_builds\": %ld, \"cracks\": %zu, "
                 "\"axial_stress_pa\": %.5g}\n",
                 r.particles, r.bonds_per_particle, r.coordination, r.pairs_per_particle,
                 static_cast<long>(r.steps), r.threads, r.genesis_s, r.wall_s,
-                r.particle_steps_per_s, rss, loop_rss, static_cast<double>(loop_rss) / r.particles,
+                r.particle_steps_per_s, rss, baseline_rss, loop_rss,
+                static_cast<double>(loop_rss - baseline_rss) / r.particles,
                 static_cast<long>(r.neighbor_builds), r.cracks, r.axial_stress_pa);
     return 0;
   });
