@@ -37,7 +37,11 @@ struct LinearContact {
     shear_force = k.rotate_with_plane(shear_force) - ks * k.shear_increment(dt);
     const double limit = friction * fn;
     const double fs2 = shear_force.squaredNorm();
-    if (fs2 > limit * limit) shear_force *= limit / std::sqrt(fs2);
+    if (limit <= 0.0) {
+      shear_force.setZero(); // frictionless (the paper's calibration): nothing to scale
+    } else if (fs2 > limit * limit) {
+      shear_force *= limit / std::sqrt(fs2);
+    }
     return fn * k.normal + shear_force;
   }
 };
