@@ -12,8 +12,9 @@ struct ContactKinematics {
   Vec3 turn;        // rotation of the contact plane over the step (rad): the turn of the
                     // normal plus the pair's mean spin about it
   double gap;       // distance between surfaces: negative when they overlap (m)
-  Vec3 point;       // contact point, mid-way across the gap or overlap (m)
-  Vec3 arm_i, arm_j; // from each centre to the contact point (m)
+  // The contact point lies mid-way across the gap or overlap, on the centre line: at
+  // xi + arm_i normal and xj - arm_j normal (m).
+  double arm_i, arm_j;
   Vec3 velocity;    // velocity of j relative to i at the contact point (m/s)
   Vec3 spin;        // angular velocity of j relative to i (rad/s)
 
@@ -21,7 +22,16 @@ struct ContactKinematics {
   // Relative displacement increments over the step dt.
   double normal_increment(double dt) const { return velocity.dot(normal) * dt; }
   Vec3 shear_increment(double dt) const {
-    return (velocity - velocity.dot(normal) * normal) * dt;
+    const double vn = velocity.x() * normal.x() + velocity.y() * normal.y() + velocity.z() * normal.z();
+    return Vec3((velocity.x() - vn * normal.x()) * dt, (velocity.y() - vn * normal.y()) * dt,
+                (velocity.z() - vn * normal.z()) * dt);
+  }
+  Vec3 point_from_i(const Vec3& xi) const { return xi + arm_i * normal; }
+  // Moments of a force F on j (and -F on i) about the two centres: -arm_j n x F on j and
+  // -arm_i n x F on i.
+  Vec3 normal_cross(const Vec3& f) const {
+    return Vec3(normal.y() * f.z() - normal.z() * f.y(), normal.z() * f.x() - normal.x() * f.z(),
+                normal.x() * f.y() - normal.y() * f.x());
   }
   // Carries a vector stored in the old contact plane into the new one.
   // Written out in scalars: GCC's code for the Eigen expression stalls on store forwarding.
@@ -46,9 +56,8 @@ inline ContactKinematics sphere_kinematics(const Vec3& xi, double ri, const Vec3
   k.normal = Vec3(nx, ny, nz);
   k.gap = dist - ri - rj;
   const double ai = ri + 0.5 * k.gap, aj = dist - ai;
-  k.arm_i = Vec3(ai * nx, ai * ny, ai * nz);
-  k.arm_j = Vec3(-aj * nx, -aj * ny, -aj * nz);
-  k.point = xi + k.arm_i;
+  k.arm_i = ai;
+  k.arm_j = aj;
   // Velocity of j relative to i at the contact point: (vj + wj x arm_j) - (vi + wi x arm_i),
   // with arm_i = ai n and arm_j = -aj n. (Scalars: GCC's code for the Eigen expression
   // stalls on store forwarding.)

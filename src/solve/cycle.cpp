@@ -131,12 +131,13 @@ private:
       force += load.force;
       moment = load.moment;
       if (!bond->intact())
-        broken_[tid].push_back({static_cast<uint32_t>(pair.bond), k.point, k.normal});
+        broken_[tid].push_back({static_cast<uint32_t>(pair.bond), k.point_from_i(p_.x[i]), k.normal});
     }
     p_.f[j] += force;
     p_.f[i] -= force;
-    p_.t[j] += k.arm_j.cross(force) + moment;
-    p_.t[i] -= k.arm_i.cross(force) + moment;
+    const Vec3 nf = k.normal_cross(force);
+    p_.t[j] += moment - k.arm_j * nf;
+    p_.t[i] -= moment + k.arm_i * nf;
   }
 
   // Ball-wall contact of one particle with one wall, added to the particle's loads.
@@ -147,10 +148,9 @@ private:
     kin.normal = wall.normal; // from the wall (body i) to the particle (body j)
     const double d = wall.distance(p_.x[k]);
     kin.gap = d - p_.r[k];
-    kin.arm_j = -p_.r[k] * wall.normal;
-    kin.arm_i = Vec3::Zero();
-    kin.point = p_.x[k] + kin.arm_j;
-    kin.velocity = p_.v[k] + p_.w[k].cross(kin.arm_j) - wall.velocity;
+    kin.arm_i = 0.0;
+    kin.arm_j = p_.r[k];
+    kin.velocity = p_.v[k] - p_.r[k] * p_.w[k].cross(wall.normal) - wall.velocity;
     kin.spin = p_.w[k];
     kin.turn = 0.5 * p_.w[k].dot(wall.normal) * dt_ * wall.normal;
     const bool touching = kin.gap < 0.0 && d > -p_.r[k] && wall.covers(p_.x[k]);
@@ -159,7 +159,7 @@ private:
     c.force = c.contact.update(kin, kn, kn / mat_.contact.stiffness_ratio, wall.friction, dt_);
     c.stiffness = touching ? kn : 0.0;
     p_.f[k] += c.force;
-    p_.t[k] += kin.arm_j.cross(c.force);
+    p_.t[k] -= kin.arm_j * kin.normal_cross(c.force);
   }
 
   // Particles [a, b): wall contacts (found from the first by search, so each particle's are
