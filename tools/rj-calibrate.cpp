@@ -13,17 +13,6 @@
 
 namespace {
 
-// Refuses an output in a missing directory before any work is done, so that a long run never
-// ends with half of its outputs written.
-void require_output_dir(const rj::cli::po::variables_map& vm, const char* option) {
-  if (!vm.count(option)) return;
-  const std::filesystem::path p(vm[option].as<std::string>());
-  const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : ".";
-  if (!std::filesystem::is_directory(dir))
-    throw std::invalid_argument(std::string("--") + option + ": directory " + dir.string() +
-                                " does not exist");
-}
-
 std::string specimen_json(const rj::SpecimenSpec& s, const rj::SpecimenReport& r) {
   char buf[512];
   std::snprintf(
@@ -74,9 +63,9 @@ int main(int argc, char** argv) {
             "rj-calibrate --test ucs|brazilian --specimen S.vtp [--csv CURVE.csv]",
             opts, nullptr, vm))
       return 0;
-    require_output_dir(vm, "output");
-    require_output_dir(vm, "report");
-    require_output_dir(vm, "csv");
+    rj::cli::require_output_dir(vm, "output");
+    rj::cli::require_output_dir(vm, "report");
+    rj::cli::require_output_dir(vm, "csv");
     const int threads = vm["threads"].as<int>();
     if (threads < 0) throw std::invalid_argument("--threads must not be negative");
     if (threads > 0) omp_set_num_threads(threads);

@@ -13,17 +13,6 @@
 
 namespace {
 
-// Refuses an output in a missing directory before any work is done, so that a long run never
-// ends with half of its outputs written.
-void require_output_dir(const rj::cli::po::variables_map& vm, const char* option) {
-  if (!vm.count(option)) return;
-  const std::filesystem::path p(vm[option].as<std::string>());
-  const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : ".";
-  if (!std::filesystem::is_directory(dir))
-    throw std::invalid_argument(std::string("--") + option + ": directory " + dir.string() +
-                                " does not exist");
-}
-
 rj::Vec3 shape_size(rj::SpecimenShape shape, const std::vector<double>& v) {
   using rj::SpecimenShape;
   switch (shape) {
@@ -68,8 +57,8 @@ int main(int argc, char** argv) {
                         "--material M.ini [--seed S] -o SPECIMEN.vtp [--summary S.json]",
                         opts, nullptr, vm))
       return 0;
-    require_output_dir(vm, "output");
-    require_output_dir(vm, "summary");
+    rj::cli::require_output_dir(vm, "output");
+    rj::cli::require_output_dir(vm, "summary");
     const rj::MaterialFile mat = rj::read_material_file(vm["material"].as<std::string>());
     rj::SpecimenSpec spec;
     spec.shape = rj::parse_shape(vm["shape"].as<std::string>());

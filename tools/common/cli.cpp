@@ -1,6 +1,7 @@
 #include "common/cli.hpp"
 
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 
@@ -55,6 +56,15 @@ double quantity(const po::variables_map& vm, const std::string& option, Dimensio
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("--" + option + ": " + e.what());
   }
+}
+
+void require_output_dir(const po::variables_map& vm, const char* option) {
+  if (!vm.count(option)) return;
+  const std::filesystem::path p(vm[option].as<std::string>());
+  const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : ".";
+  if (!std::filesystem::is_directory(dir))
+    throw std::invalid_argument(std::string("--") + option + ": directory " + dir.string() +
+                                " does not exist");
 }
 
 void info(const char* tool, const std::string& message) { std::cerr << tool << ": " << message << "\n"; }

@@ -24,6 +24,10 @@ bool parse(int argc, char** argv, const char* tool, const char* synopsis,
 // Option value with a unit suffix converted to SI; throws naming the option on bad input.
 double quantity(const po::variables_map& vm, const std::string& option, Dimension dim);
 
+// Refuses an output file (the value of option) in a missing directory before any work is
+// done, so that a long run never ends with half of its outputs written.
+void require_output_dir(const po::variables_map& vm, const char* option);
+
 // Progress and warnings go to stderr prefixed by the tool name.
 void info(const char* tool, const std::string& message);
 
