@@ -62,13 +62,11 @@ BenchmarkResult run_benchmark(const BenchmarkSpec& spec, const Progress& progres
 
   if (spec.before_timing) spec.before_timing();
   int64_t builds = 0;
-  const int64_t first_build = m.last_build_step;
   for (int64_t s = 0; s < spec.steps; ++s) {
     const int64_t before = m.last_build_step;
     step(m);
     builds += m.last_build_step != before ? 1 : 0;
   }
-  (void)first_build;
   const auto t2 = std::chrono::steady_clock::now();
   out.wall_s = std::chrono::duration<double>(t2 - t1).count();
   out.particles = m.particles.size();

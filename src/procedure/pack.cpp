@@ -177,7 +177,6 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
     report->particles = p.size();
     report->floaters_removed = removed;
     report->porosity = 1.0 - solid_volume(p) / (box.x() * box.y() * box.z());
-    (void)box_volume;
     const std::vector<int> c = contact_counts(m, false);
     double sum = 0;
     for (int v : c) sum += v;
