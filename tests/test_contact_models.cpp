@@ -229,7 +229,19 @@ TEST(ParallelBond, CoulombShearStrengthFallsWithTension) {
   p.friction_angle = 30.0 * pi / 180.0;
   const BondSection s(p, 1e-3, 1e-3);
   ParallelBond b;
-  b.shear_strength = 10e6; // cohesion
+  b.tensile_strength = 1e300;
+  b.shear_strength = 10e6;       // cohesion
   b.normal_force = 2e6 * s.area; // 2 MPa tension
-  EXPECT_NEAR(b.shear_limit(p, s), 10e6 - 2e6 * std::tan(p.friction_angle), 1e-6);
+  const double limit = 10e6 - 2e6 * std::tan(p.friction_angle); // tau_c = c - sigma tan(phi)
+  b.shear_force = Vec3(0.999 * limit * s.area, 0, 0);
+  EXPECT_EQ(b.failure(p, s), CrackMode::none);
+  b.shear_force = Vec3(1.001 * limit * s.area, 0, 0);
+  EXPECT_EQ(b.failure(p, s), CrackMode::shear);
+  // Compression raises the limit: the same shear force holds under 2 MPa of compression.
+  b.normal_force = -2e6 * s.area;
+  EXPECT_EQ(b.failure(p, s), CrackMode::none);
+  // Twist adds |Mt| R / J to the shear stress.
+  b.shear_force.setZero();
+  b.twist_moment = 1.001 * (10e6 + 2e6 * std::tan(p.friction_angle)) * s.polar / s.radius;
+  EXPECT_EQ(b.failure(p, s), CrackMode::shear);
 }

@@ -16,8 +16,11 @@ struct LinearContactProperties {
   double friction = 0.0;        // mu = tan(phi_p)
 
   double normal_stiffness(double ri, double rj) const {
-    const double rmin = std::min(ri, rj);
-    return std::numbers::pi * rmin * rmin * modulus / (ri + rj);
+    return normal_stiffness_from(std::min(ri, rj), 1.0 / (ri + rj));
+  }
+  // The same from min(R1,R2) and 1/(R1+R2), when the caller has them already.
+  double normal_stiffness_from(double rmin, double inv_rsum) const {
+    return std::numbers::pi * rmin * rmin * modulus * inv_rsum;
   }
   double wall_normal_stiffness(double r) const { return std::numbers::pi * r * modulus; }
 };

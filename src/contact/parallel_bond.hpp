@@ -61,16 +61,23 @@ struct ParallelBond {
     Vec3 moment; // on j, besides the moment of the force (i gets the opposite)
   };
 
-  // Edge stresses of the current state.
-  double tensile_stress(const BondSection& s) const {
-    return normal_force / s.area + bending_moment.norm() * s.radius / s.inertia;
-  }
-  double shear_stress(const BondSection& s) const {
-    return shear_force.norm() / s.area + std::abs(twist_moment) * s.radius / s.polar;
-  }
-  double shear_limit(const ParallelBondProperties& p, const BondSection& s) const {
-    return p.coulomb ? shear_strength - normal_force / s.area * std::tan(p.friction_angle)
-                     : shear_strength;
+  // The mode in which the current state breaks the bond, or none. The edge-stress criteria
+  // sigma >= sigma_c and tau >= tau_c (or c - (Fn/A) tan phi) are multiplied through by the
+  // area and the radius (A/I = 4/R^2, A/J = 2/R^2) and squared where both sides are
+  // positive: no division and no square root in the solver's hot loop, the same decisions.
+  CrackMode failure(const ParallelBondProperties& p, const BondSection& s) const {
+    const double tension_margin = s.radius * (tensile_strength * s.area - normal_force);
+    if (tension_margin <= 0.0 ||
+        16.0 * bending_moment.squaredNorm() >= tension_margin * tension_margin)
+      return CrackMode::tension;
+    const double shear_limit_area =
+        p.coulomb ? shear_strength * s.area - normal_force * std::tan(p.friction_angle)
+                  : shear_strength * s.area;
+    const double shear_margin = s.radius * shear_limit_area - 2.0 * std::abs(twist_moment);
+    if (shear_margin <= 0.0 ||
+        s.radius * s.radius * shear_force.squaredNorm() >= shear_margin * shear_margin)
+      return CrackMode::shear;
+    return CrackMode::none;
   }
 
   // Advances the bond by one step. When it breaks, its forces vanish, broken names the mode,
@@ -86,21 +93,7 @@ struct ParallelBond {
     twist_moment -= s.ks * s.polar * dtheta_t;
     bending_moment -= s.kn * s.inertia * (dtheta - dtheta_t * k.normal);
 
-    // The edge-stress criteria multiplied through by the area and the radius
-    // (A/I = 4/R^2, A/J = 2/R^2) and squared where both sides are positive: no division and
-    // no square root in this hot loop, the same decisions as sigma >= sigma_c, tau >= tau_c.
-    const double tension_margin = s.radius * (tensile_strength * s.area - normal_force);
-    const double shear_limit_area =
-        p.coulomb ? shear_strength * s.area - normal_force * std::tan(p.friction_angle)
-                  : shear_strength * s.area;
-    const double shear_margin = s.radius * shear_limit_area - 2.0 * std::abs(twist_moment);
-    if (tension_margin <= 0.0 ||
-        16.0 * bending_moment.squaredNorm() >= tension_margin * tension_margin) {
-      break_as(CrackMode::tension);
-    } else if (shear_margin <= 0.0 ||
-               s.radius * s.radius * shear_force.squaredNorm() >= shear_margin * shear_margin) {
-      break_as(CrackMode::shear);
-    }
+    if (const CrackMode mode = failure(p, s); mode != CrackMode::none) break_as(mode);
     if (!intact()) return {Vec3::Zero(), Vec3::Zero()};
     return {-normal_force * k.normal + shear_force, twist_moment * k.normal + bending_moment};
   }

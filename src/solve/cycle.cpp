@@ -120,9 +120,7 @@ private:
     const ContactKinematics k = sphere_kinematics(p_.x[i], p_.r[i], p_.v[i], p_.w[i], p_.x[j],
                                                   p_.r[j], p_.v[j], p_.w[j], dt_);
     const double inv_rsum = 1.0 / (p_.r[i] + p_.r[j]);
-    const double rmin = std::min(p_.r[i], p_.r[j]);
-    // kn = pi min(R)^2 E* / (R1 + R2), as LinearContactProperties::normal_stiffness.
-    const double kn = std::numbers::pi * rmin * rmin * mat_.contact.modulus * inv_rsum;
+    const double kn = mat_.contact.normal_stiffness_from(std::min(p_.r[i], p_.r[j]), inv_rsum);
     Vec3 force = in_.contacts[q].update(k, kn, kn * contact_inv_ratio_, mat_.contact.friction, dt_);
     Vec3 moment = Vec3::Zero();
     if (bond) {
