@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "joint/joint_surface.hpp"
 #include "solve/neighbors.hpp"
 
 namespace rj {
@@ -167,6 +168,7 @@ vtk::PolyData model_to_polydata(const Model& m) {
   w.point("inertia_kg_m2", p.inertia);
   w.point_vec3("initial_position_m", p.x0);
   w.point_vec3("build_position_m", p.x_ref);
+  w.point("joint_distance_m", p.joint_distance);
 
   // Model-wide.
   w.field("rockjoint_state", std::vector<int64_t>{state_version});
@@ -229,6 +231,40 @@ vtk::PolyData model_to_polydata(const Model& m) {
   w.field("bond_shear_strength_Pa", ss);
   w.field("bond_broken_mode", state);
 
+  // Smooth joints, and the joint surface they take their normals from.
+  const size_t nj = m.smooth_joints.size();
+  std::vector<int64_t> jends(2 * nj);
+  std::vector<double> jfn(nj), jdil(nj), jst(nj), jss(nj);
+  std::vector<Vec3> jnormal(nj), jfs(nj);
+  std::vector<uint8_t> jbonded(nj), jbroken(nj), jstate(nj);
+  for (size_t k = 0; k < nj; ++k) {
+    const SmoothJoint& sj = m.smooth_joints[k];
+    jends[2 * k] = sj.i, jends[2 * k + 1] = sj.j;
+    jnormal[k] = sj.normal, jfn[k] = sj.normal_force, jfs[k] = sj.shear_force;
+    jdil[k] = sj.dilation, jst[k] = sj.tensile_strength, jss[k] = sj.shear_strength;
+    jbonded[k] = sj.bonded ? 1 : 0;
+    jbroken[k] = static_cast<uint8_t>(sj.broken);
+    jstate[k] = static_cast<uint8_t>(sj.state);
+  }
+  w.field("smooth_joint_particles", jends, 2);
+  w.field_vec3("smooth_joint_normal", jnormal);
+  w.field("smooth_joint_normal_force_N", jfn);
+  w.field_vec3("smooth_joint_shear_force_N", jfs);
+  w.field("smooth_joint_dilation_m", jdil);
+  w.field("smooth_joint_tensile_strength_Pa", jst);
+  w.field("smooth_joint_shear_strength_Pa", jss);
+  w.field("smooth_joint_bonded", jbonded);
+  w.field("smooth_joint_broken_mode", jbroken);
+  w.field("smooth_joint_state", jstate);
+  if (m.joint) {
+    const TriangleMesh& mesh = m.joint->mesh;
+    std::vector<int64_t> tri(3 * mesh.triangle_count());
+    for (size_t t = 0; t < mesh.triangle_count(); ++t)
+      for (int c = 0; c < 3; ++c) tri[3 * t + c] = mesh.triangles[t][c];
+    w.field_vec3("joint_surface_vertices_m", mesh.vertices);
+    w.field("joint_surface_triangles", tri, 3);
+  }
+
   // Contact histories (only those carrying a shear force), and the neighbour-build record.
   const Interactions& in = m.interactions;
   auto put_histories = [&](const std::string& prefix, const std::vector<ContactHistory>& h) {
@@ -290,7 +326,8 @@ Model model_from_polydata(const vtk::PolyData& d, const std::string& what) {
   Particles& p = m.particles;
   const size_t n = d.point_count();
   p.x.resize(n);
-  for (size_t k = 0; k < n; ++k) p.x[k] = Vec3(d.points[3 * k], d.points[3 * k + 1], d.points[3 * k + 2]);
+  for (size_t k = 0; k < n; ++k)
+    p.x[k] = Vec3(d.points[3 * k], d.points[3 * k + 1], d.points[3 * k + 2]);
   const auto& ids = r.point<int64_t>("id");
   p.id.assign(ids.begin(), ids.end());
   p.r = r.point<double>("radius_m");
@@ -305,10 +342,14 @@ Model model_from_polydata(const vtk::PolyData& d, const std::string& what) {
   p.inertia = r.point<double>("inertia_kg_m2");
   p.x0 = r.point_vec3("initial_position_m");
   p.x_ref = r.point_vec3("build_position_m");
+  // States written before joints existed have no distances: no particle is on a joint.
+  p.joint_distance = d.find_point_array("joint_distance_m") ? r.point<double>("joint_distance_m")
+                                                            : std::vector<double>(n, 0.0);
   for (size_t k = 0; k < n; ++k) {
     if (!p.x[k].allFinite() || !std::isfinite(p.r[k]) || !(p.r[k] > 0.0) || !(p.mass[k] > 0.0) ||
         !(p.inertia[k] > 0.0))
-      r.fail("particle " + std::to_string(p.id[k]) + " has a non-finite position or a radius, mass "
+      r.fail("particle " + std::to_string(p.id[k]) +
+             " has a non-finite position or a radius, mass "
              "or inertia that is not positive");
   }
 
@@ -321,8 +362,8 @@ Model model_from_polydata(const vtk::PolyData& d, const std::string& what) {
   m.seed = r.field<uint64_t>("seed", 1)[0];
   const auto& g = r.field<double>("gravity_m_per_s2", 1, 3);
   m.gravity = Vec3(g[0], g[1], g[2]);
-  m.material = material_from(
-      r.field<double>("material", r.field_tuples("material") >= 20 ? 20 : 14));
+  m.material =
+      material_from(r.field<double>("material", r.field_tuples("material") >= 20 ? 20 : 14));
 
   const auto& names = d.field_array("wall_names").as<uint8_t>();
   std::vector<std::string> wall_names;
@@ -379,6 +420,57 @@ Model model_from_polydata(const vtk::PolyData& d, const std::string& what) {
     b.normal_force = fn[k], b.twist_moment = mt[k], b.shear_force = fs[k];
     b.bending_moment = mb[k], b.tensile_strength = st[k], b.shear_strength = ss[k];
     b.broken = static_cast<CrackMode>(state[k]);
+  }
+
+  const size_t nj =
+      d.find_field_array("smooth_joint_particles") ? r.field_tuples("smooth_joint_particles") : 0;
+  if (nj > 0) {
+    const auto& jends = r.field<int64_t>("smooth_joint_particles", nj, 2);
+    const auto jnormal = r.field_vec3("smooth_joint_normal", nj);
+    const auto& jfn = r.field<double>("smooth_joint_normal_force_N", nj);
+    const auto jfs = r.field_vec3("smooth_joint_shear_force_N", nj);
+    const auto& jdil = r.field<double>("smooth_joint_dilation_m", nj);
+    const auto& jst = r.field<double>("smooth_joint_tensile_strength_Pa", nj);
+    const auto& jss = r.field<double>("smooth_joint_shear_strength_Pa", nj);
+    const auto& jbonded = r.field<uint8_t>("smooth_joint_bonded", nj);
+    const auto& jbroken = r.field<uint8_t>("smooth_joint_broken_mode", nj);
+    const auto& jstate = r.field<uint8_t>("smooth_joint_state", nj);
+    m.smooth_joints.resize(nj);
+    for (size_t k = 0; k < nj; ++k) {
+      SmoothJoint& sj = m.smooth_joints[k];
+      if (jends[2 * k] < 0 || jends[2 * k + 1] < 0 || static_cast<size_t>(jends[2 * k]) >= n ||
+          static_cast<size_t>(jends[2 * k + 1]) >= n || jends[2 * k] == jends[2 * k + 1])
+        r.fail("smooth joint " + std::to_string(k) + " joins particles that do not exist");
+      if (jbroken[k] > 2 || jstate[k] > 3)
+        r.fail("smooth joint " + std::to_string(k) + " has an unknown state");
+      if (!jnormal[k].allFinite() || std::abs(jnormal[k].norm() - 1.0) > 1e-6)
+        r.fail("smooth joint " + std::to_string(k) + " has no unit normal");
+      sj.i = static_cast<uint32_t>(jends[2 * k]), sj.j = static_cast<uint32_t>(jends[2 * k + 1]);
+      sj.normal = jnormal[k], sj.normal_force = jfn[k], sj.shear_force = jfs[k];
+      sj.dilation = jdil[k], sj.tensile_strength = jst[k], sj.shear_strength = jss[k];
+      sj.bonded = jbonded[k] != 0;
+      sj.broken = static_cast<CrackMode>(jbroken[k]);
+      sj.state = static_cast<JointState>(jstate[k]);
+    }
+  }
+  if (d.find_field_array("joint_surface_triangles")) {
+    const size_t nt = r.field_tuples("joint_surface_triangles");
+    const size_t nv = r.field_tuples("joint_surface_vertices_m");
+    const auto& tri = r.field<int64_t>("joint_surface_triangles", nt, 3);
+    TriangleMesh mesh;
+    mesh.vertices = r.field_vec3("joint_surface_vertices_m", nv);
+    mesh.triangles.resize(nt);
+    for (size_t t = 0; t < nt; ++t)
+      for (int c = 0; c < 3; ++c) {
+        if (tri[3 * t + c] < 0 || static_cast<size_t>(tri[3 * t + c]) >= nv)
+          r.fail("joint surface triangle " + std::to_string(t) + " names a missing vertex");
+        mesh.triangles[t][c] = static_cast<uint32_t>(tri[3 * t + c]);
+      }
+    try {
+      m.joint = std::make_shared<const JointSurface>(std::move(mesh));
+    } catch (const std::exception& e) {
+      r.fail(std::string("joint surface: ") + e.what());
+    }
   }
 
   auto get_histories = [&](const std::string& prefix) {

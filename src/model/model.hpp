@@ -1,30 +1,36 @@
 #pragma once
 // Everything that decides the next step of a simulation, in one value.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "contact/crack.hpp"
 #include "contact/linear_contact.hpp"
 #include "contact/parallel_bond.hpp"
+#include "contact/smooth_joint.hpp"
 #include "model/material.hpp"
 #include "model/particles.hpp"
 #include "model/wall.hpp"
 
 namespace rj {
 
+struct JointSurface; // joint/joint_surface.hpp
+
 // A pair of particles close enough to interact before the next neighbour-list build, or
-// joined by a bond. i < j; contact forces are computed as acting on j.
+// joined by a bond. i < j; contact forces are computed as acting on j. A pair across the
+// joint (particles of opposite sides) is always a smooth joint, never a linear contact.
 struct Pair {
   uint32_t i, j;
-  int32_t bond; // index into Model::bonds, or -1
+  int32_t bond;  // index into Model::bonds, or -1
+  int32_t joint; // index into Model::smooth_joints, or -1
 };
 
 struct WallContact {
   uint32_t particle;
   uint32_t wall;
-  LinearContact contact;          // force on the particle
-  Vec3 force = Vec3::Zero();      // force on the particle this step (N)
-  double stiffness = 0.0;         // kn while touching this step, else 0
+  LinearContact contact;     // force on the particle
+  Vec3 force = Vec3::Zero(); // force on the particle this step (N)
+  double stiffness = 0.0;    // kn while touching this step, else 0
 };
 
 // A constant external load on one particle (e.g. a cantilever's tip load).
@@ -43,11 +49,11 @@ struct AppliedLoad {
 // the block of i. A block's pairs touch only its own and the next block's particles, so even
 // blocks run in parallel, then odd blocks; the few pairs that reach further run serially.
 struct Interactions {
-  std::vector<Pair> pairs;               // by block of i, then (i, j); leftovers last
-  std::vector<LinearContact> contacts;   // one per pair
-  std::vector<uint32_t> block_begin;     // particles of block b: [block_begin[b], block_begin[b+1])
-  std::vector<uint32_t> block_pairs;     // pairs of block b: [block_pairs[b], block_pairs[b+1]);
-                                         // pairs from block_pairs.back() on are the leftovers
+  std::vector<Pair> pairs;             // by block of i, then (i, j); leftovers last
+  std::vector<LinearContact> contacts; // one per pair
+  std::vector<uint32_t> block_begin;   // particles of block b: [block_begin[b], block_begin[b+1])
+  std::vector<uint32_t> block_pairs;   // pairs of block b: [block_pairs[b], block_pairs[b+1]);
+                                       // pairs from block_pairs.back() on are the leftovers
   std::vector<WallContact> wall_contacts; // sorted by particle
   std::vector<Vec3> wall_point_at_build;  // each wall's point at the last build
   bool built = false;
@@ -57,14 +63,20 @@ struct Model {
   Particles particles;
   std::vector<Wall> walls;
   std::vector<ParallelBond> bonds;
+  // Pairs across the joint: the bonded ones always, the others while they are neighbours;
+  // in the order of their particles' ids.
+  std::vector<SmoothJoint> smooth_joints;
+  // The joint surface in model coordinates, when the specimen has one: the normals of smooth
+  // joints that form during the run come from it.
+  std::shared_ptr<const JointSurface> joint;
   std::vector<Crack> cracks;
   std::vector<AppliedLoad> loads;
   Material material;
   Vec3 gravity = Vec3::Zero(); // m/s2
 
-  double time = 0.0;      // s
+  double time = 0.0; // s
   int64_t step = 0;
-  double dt = 0.0;        // s; set by the solver when auto_timestep
+  double dt = 0.0; // s; set by the solver when auto_timestep
   bool auto_timestep = true;
   double timestep_safety = 0.8;
   double critical_dt = 0.0; // s, at the last neighbour-list build

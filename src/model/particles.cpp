@@ -35,6 +35,7 @@ uint32_t Particles::add(const Vec3& position, double radius, double density) {
   id.push_back(id.empty() ? 0 : id.back() + 1);
   flags.push_back(0);
   side.push_back(0);
+  joint_distance.push_back(0.0);
   set_density(k, density);
   return k;
 }
@@ -59,6 +60,7 @@ void Particles::permute(std::span<const uint32_t> order) {
   apply_order(id, order);
   apply_order(flags, order);
   apply_order(side, order);
+  apply_order(joint_distance, order);
 }
 
 std::vector<uint32_t> Particles::remove_unless(const std::vector<bool>& keep) {
@@ -79,6 +81,7 @@ std::vector<uint32_t> Particles::remove_unless(const std::vector<bool>& keep) {
   compact(id, keep);
   compact(flags, keep);
   compact(side, keep);
+  compact(joint_distance, keep);
   return map;
 }
 

@@ -16,18 +16,18 @@ struct StressServo {
 
 struct Wall {
   std::string name;
-  Vec3 point = Vec3::Zero();      // a point on the plane; the rectangle's centre when finite
-  Vec3 normal = Vec3::UnitZ();    // unit, pointing towards the particles it holds
-  Vec3 velocity = Vec3::Zero();   // m/s
+  Vec3 point = Vec3::Zero();    // a point on the plane; the rectangle's centre when finite
+  Vec3 normal = Vec3::UnitZ();  // unit, pointing towards the particles it holds
+  Vec3 velocity = Vec3::Zero(); // m/s
   bool finite = false;
-  Vec3 axis_u = Vec3::UnitX();    // unit, in the plane; axis_v = normal x axis_u
+  Vec3 axis_u = Vec3::UnitX();       // unit, in the plane; axis_v = normal x axis_u
   double half_u = 0.0, half_v = 0.0; // half sizes of the rectangle (m)
   double area = 0.0;                 // m2 over which the servo measures stress (rectangle: its own)
   double friction = 0.0;             // Coulomb coefficient of ball-wall contacts
   StressServo servo;
 
   // Results of the last step (sums over its contacts in a fixed order).
-  Vec3 force = Vec3::Zero();  // total force the particles exert on the wall (N)
+  Vec3 force = Vec3::Zero();      // total force the particles exert on the wall (N)
   double contact_stiffness = 0.0; // sum of the normal stiffnesses of its contacts (N/m)
   int contacts = 0;
 
@@ -40,8 +40,8 @@ struct Wall {
   double normal_stress() const { return area > 0.0 ? -force.dot(normal) / area : 0.0; }
 
   static Wall plane(std::string name, const Vec3& point, const Vec3& normal);
-  static Wall rectangle(std::string name, const Vec3& centre, const Vec3& normal, const Vec3& axis_u,
-                        double half_u, double half_v);
+  static Wall rectangle(std::string name, const Vec3& centre, const Vec3& normal,
+                        const Vec3& axis_u, double half_u, double half_v);
 };
 
 } // namespace rj

@@ -23,7 +23,7 @@ inline Vec3 damped(const Vec3& load, const Vec3& velocity, double alpha) {
 }
 
 struct BrokenBond {
-  uint32_t bond;
+  uint32_t bond; // index into the bonds, or into the smooth joints for a joint's bond
   Vec3 point, normal;
 };
 
@@ -53,7 +53,10 @@ public:
       : m_(m), p_(m.particles), in_(m.interactions), mat_(m.material), dt_(m.dt),
         contact_inv_ratio_(1.0 / m.material.contact.stiffness_ratio),
         bond_inv_ratio_(1.0 / m.material.bond.stiffness_ratio),
-        broken_(static_cast<size_t>(omp_get_max_threads())) {}
+        joint_area_factor_(std::numbers::pi * m.material.bond.radius_multiplier *
+                           m.material.bond.radius_multiplier),
+        broken_(static_cast<size_t>(omp_get_max_threads())),
+        broken_joints_(static_cast<size_t>(omp_get_max_threads())) {}
 
   void run() {
     const size_t n = p_.size();
@@ -69,8 +72,10 @@ public:
       for (size_t parity = 0; parity < 2; ++parity) {
 #pragma omp for schedule(dynamic, 1)
         for (size_t b = parity; b < blocks; b += 2) {
-          if (parity == 0) clear_loads(in_.block_begin[b], in_.block_begin[std::min(b + 2, blocks)]);
-          for (uint32_t q = in_.block_pairs[b]; q < in_.block_pairs[b + 1]; ++q) pair_update(q, tid);
+          if (parity == 0)
+            clear_loads(in_.block_begin[b], in_.block_begin[std::min(b + 2, blocks)]);
+          for (uint32_t q = in_.block_pairs[b]; q < in_.block_pairs[b + 1]; ++q)
+            pair_update(q, tid);
         }
       }
       if (has_leftovers) {
@@ -94,7 +99,8 @@ private:
     const double factor = mat_.density * 4.0 / 3.0 * std::numbers::pi;
     for (uint32_t k = a; k < b; ++k) {
       // Gravity acts on the true mass, whatever density scaling did to the inertial one.
-      p_.f[k] = has_gravity ? Vec3(factor * p_.r[k] * p_.r[k] * p_.r[k] * m_.gravity) : Vec3::Zero();
+      p_.f[k] =
+          has_gravity ? Vec3(factor * p_.r[k] * p_.r[k] * p_.r[k] * m_.gravity) : Vec3::Zero();
       p_.t[k].setZero();
     }
     for (const AppliedLoad& l : m_.loads) {
@@ -107,6 +113,10 @@ private:
   void pair_update(uint32_t q, int tid) {
     const Pair& pair = in_.pairs[q];
     const uint32_t i = pair.i, j = pair.j;
+    if (pair.joint >= 0) {
+      joint_update(pair, tid);
+      return;
+    }
     ParallelBond* bond = pair.bond >= 0 ? &m_.bonds[pair.bond] : nullptr;
     if (bond && !bond->intact()) bond = nullptr;
     if (!bond) {
@@ -129,13 +139,45 @@ private:
       force += load.force;
       moment = load.moment;
       if (!bond->intact())
-        broken_[tid].push_back({static_cast<uint32_t>(pair.bond), k.point_from_i(p_.x[i]), k.normal});
+        broken_[tid].push_back(
+            {static_cast<uint32_t>(pair.bond), k.point_from_i(p_.x[i]), k.normal});
     }
     p_.f[j] += force;
     p_.f[i] -= force;
     const Vec3 nf = k.normal_cross(force);
     p_.t[j] += moment - k.arm_j * nf;
     p_.t[i] -= moment + k.arm_i * nf;
+  }
+
+  // A pair across the joint: a smooth joint, with its normal overlap measured from the
+  // particles' distances to the joint when it was inserted, so that it means the same for a
+  // joint made then or during the run.
+  void joint_update(const Pair& pair, int tid) {
+    SmoothJoint& sj = m_.smooth_joints[pair.joint];
+    const uint32_t i = pair.i, j = pair.j;
+    const Vec3 d = p_.x[j] - p_.x[i];
+    if (!sj.bonded) {
+      const double reach = p_.r[i] + p_.r[j];
+      if (d.squaredNorm() >= reach * reach) {
+        sj.separate();
+        return;
+      }
+    }
+    const double di = p_.joint_distance[i], dj = p_.joint_distance[j];
+    const double overlap = di + dj - d.dot(sj.normal);
+    const Vec3 dv = (p_.v[j] - p_.v[i]) * dt_;
+    const Vec3 shear = dv - dv.dot(sj.normal) * sj.normal;
+    const double rmin = std::min(p_.r[i], p_.r[j]);
+    const bool was_bonded = sj.bonded;
+    const Vec3 force =
+        sj.update(overlap, shear, joint_area_factor_ * rmin * rmin, mat_.smooth_joint);
+    if (was_bonded && !sj.bonded) {
+      const double t = di + dj > 0.0 ? di / (di + dj) : 0.5;
+      broken_joints_[tid].push_back(
+          {static_cast<uint32_t>(pair.joint), p_.x[i] + t * d, sj.normal});
+    }
+    p_.f[j] += force;
+    p_.f[i] -= force;
   }
 
   // Ball-wall contact of one particle with one wall, added to the particle's loads.
@@ -212,6 +254,23 @@ private:
       crack.mode = bond.broken;
       m_.cracks.push_back(crack);
     }
+    all.clear();
+    for (auto& list : broken_joints_) all.insert(all.end(), list.begin(), list.end());
+    std::sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x.bond < y.bond; });
+    for (const BrokenBond& b : all) {
+      const SmoothJoint& sj = m_.smooth_joints[b.bond];
+      Crack crack;
+      crack.position = b.point;
+      crack.normal = b.normal;
+      crack.time = m_.time + dt_;
+      crack.step = m_.step + 1;
+      crack.size = mat_.bond.radius_multiplier * std::min(p_.r[sj.i], p_.r[sj.j]);
+      crack.id_i = p_.id[sj.i];
+      crack.id_j = p_.id[sj.j];
+      crack.mode = sj.broken;
+      crack.on_joint = true;
+      m_.cracks.push_back(crack);
+    }
     m_.time += dt_;
     ++m_.step;
   }
@@ -222,7 +281,8 @@ private:
   const Material& mat_;
   const double dt_;
   const double contact_inv_ratio_, bond_inv_ratio_;
-  std::vector<std::vector<BrokenBond>> broken_;
+  const double joint_area_factor_; // smooth-joint area / min(R1,R2)^2
+  std::vector<std::vector<BrokenBond>> broken_, broken_joints_;
 };
 
 } // namespace

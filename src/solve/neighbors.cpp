@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "detect/neighbor_pairs.hpp"
+#include "joint/joint_surface.hpp"
 #include "solve/timestep.hpp"
 
 namespace rj {
@@ -36,6 +37,11 @@ void reorder_particles(Model& m, double cell) {
     b.j = new_index[b.j];
     if (b.i > b.j) b.swap_ends();
   }
+  for (SmoothJoint& sj : m.smooth_joints) {
+    sj.i = new_index[sj.i];
+    sj.j = new_index[sj.j];
+    if (sj.i > sj.j) sj.swap_ends();
+  }
   for (AppliedLoad& l : m.loads) l.particle = new_index[l.particle];
   m.interactions.block_begin = sorted.layer_begin;
 }
@@ -56,6 +62,61 @@ bool valid_blocks(const std::vector<uint32_t>& b, size_t n) {
   return true;
 }
 
+bool across_joint(const Particles& p, uint32_t i, uint32_t j) {
+  return p.side[i] != 0 && p.side[j] != 0 && p.side[i] != p.side[j];
+}
+
+// Every pair across the joint becomes a smooth joint: the one it already was (found by the
+// particles' ids), or a new one with the surface's normal there, its forces starting from
+// zero. Unbonded joints that are no longer neighbours are forgotten; the list stays in the
+// order of the particles' ids, so it does not depend on how particles were numbered.
+void assign_smooth_joints(Model& m, std::vector<Pair>& pairs) {
+  const Particles& p = m.particles;
+  std::vector<std::pair<uint64_t, uint32_t>> known(m.smooth_joints.size());
+  for (size_t k = 0; k < m.smooth_joints.size(); ++k)
+    known[k] = {id_key(p.id[m.smooth_joints[k].i], p.id[m.smooth_joints[k].j]),
+                static_cast<uint32_t>(k)};
+  std::sort(known.begin(), known.end());
+  struct Entry {
+    uint64_t key;
+    uint32_t pair;
+    SmoothJoint joint;
+  };
+  std::vector<Entry> found;
+  for (uint32_t q = 0; q < pairs.size(); ++q) {
+    const Pair& pair = pairs[q];
+    if (!across_joint(p, pair.i, pair.j)) continue;
+    if (pair.bond >= 0)
+      throw std::runtime_error("a parallel bond crosses the joint (it should be a smooth joint)");
+    const uint64_t key = id_key(p.id[pair.i], p.id[pair.j]);
+    auto it = std::lower_bound(known.begin(), known.end(), std::make_pair(key, 0u));
+    if (it != known.end() && it->first == key) {
+      found.push_back({key, q, m.smooth_joints[it->second]});
+      continue;
+    }
+    if (!m.joint)
+      throw std::runtime_error(
+          "particles lie on both sides of a joint, but the model has no joint surface");
+    // The surface moves with the lower block: look it up in that block's original frame.
+    const bool i_lower = p.side[pair.i] < p.side[pair.j];
+    const uint32_t lo = i_lower ? pair.i : pair.j, up = i_lower ? pair.j : pair.i;
+    const Vec3 shift = p.x[lo] - p.x0[lo];
+    const Vec3 up_normal = m.joint->normal_between(p.x0[lo], p.x[up] - shift);
+    SmoothJoint sj;
+    sj.i = pair.i;
+    sj.j = pair.j;
+    sj.normal = i_lower ? up_normal : Vec3(-up_normal);
+    found.push_back({key, q, sj});
+  }
+  std::sort(found.begin(), found.end(),
+            [](const Entry& x, const Entry& y) { return x.key < y.key; });
+  m.smooth_joints.clear();
+  for (const Entry& e : found) {
+    pairs[e.pair].joint = static_cast<int32_t>(m.smooth_joints.size());
+    m.smooth_joints.push_back(e.joint);
+  }
+}
+
 // The pair list (near pairs at the last build's positions, and every bond), grouped by
 // blocks, and the wall contacts at the last build's wall positions; histories applied.
 void build_lists(Model& m, const std::vector<ContactHistory>& pair_hist,
@@ -64,31 +125,44 @@ void build_lists(Model& m, const std::vector<ContactHistory>& pair_hist,
   Interactions& in = m.interactions;
   const double skin = m.skin;
 
-  // Pairs: every near pair, and every bond whatever the distance (so a bond is always
-  // computed, and broken bonds keep the pair set a function of the bond list alone).
+  // Pairs: every near pair, and every bond and bonded smooth joint whatever the distance (so
+  // a bond is always computed, and broken bonds keep the pair set a function of the bond
+  // list alone).
   std::vector<IndexPair> near = neighbor_pairs(p.x_ref, p.r, skin);
-  std::vector<std::pair<IndexPair, int32_t>> bonded(m.bonds.size());
+  struct Link {
+    IndexPair ends;
+    int32_t bond, joint;
+    bool operator<(const Link& o) const { return ends < o.ends; }
+  };
+  std::vector<Link> links;
+  links.reserve(m.bonds.size());
   for (size_t b = 0; b < m.bonds.size(); ++b) {
     if (m.bonds[b].i > m.bonds[b].j) m.bonds[b].swap_ends();
-    bonded[b] = {{m.bonds[b].i, m.bonds[b].j}, static_cast<int32_t>(b)};
+    links.push_back({{m.bonds[b].i, m.bonds[b].j}, static_cast<int32_t>(b), -1});
   }
-  std::sort(bonded.begin(), bonded.end());
+  for (size_t k = 0; k < m.smooth_joints.size(); ++k) {
+    SmoothJoint& sj = m.smooth_joints[k];
+    if (sj.i > sj.j) sj.swap_ends();
+    if (sj.bonded) links.push_back({{sj.i, sj.j}, -1, static_cast<int32_t>(k)});
+  }
+  std::sort(links.begin(), links.end());
   std::vector<Pair> merged;
-  merged.reserve(near.size() + bonded.size());
+  merged.reserve(near.size() + links.size());
   size_t a = 0, b = 0;
-  while (a < near.size() || b < bonded.size()) {
-    if (b == bonded.size() || (a < near.size() && near[a] < bonded[b].first)) {
-      merged.push_back({near[a].first, near[a].second, -1});
+  while (a < near.size() || b < links.size()) {
+    if (b == links.size() || (a < near.size() && near[a] < links[b].ends)) {
+      merged.push_back({near[a].first, near[a].second, -1, -1});
       ++a;
     } else {
-      if (a < near.size() && near[a] == bonded[b].first) ++a;
-      if (!merged.empty() && merged.back().i == bonded[b].first.first &&
-          merged.back().j == bonded[b].first.second)
+      if (a < near.size() && near[a] == links[b].ends) ++a;
+      if (!merged.empty() && merged.back().i == links[b].ends.first &&
+          merged.back().j == links[b].ends.second)
         throw std::runtime_error("two bonds join the same pair of particles");
-      merged.push_back({bonded[b].first.first, bonded[b].first.second, bonded[b].second});
+      merged.push_back({links[b].ends.first, links[b].ends.second, links[b].bond, -1});
       ++b;
     }
   }
+  assign_smooth_joints(m, merged);
 
   // Group pairs by the block of i; pairs reaching beyond the next block go last.
   if (!valid_blocks(in.block_begin, p.size())) in.block_begin = fixed_blocks(p.size());
@@ -172,12 +246,13 @@ void rebuild_neighbors(Model& m, bool reorder_now) {
   Particles& p = m.particles;
   Interactions& in = m.interactions;
   // Histories of a stale list whose indices no longer match the particles are dropped.
-  const bool lists_match = in.built || in.pairs.empty() ||
-                           std::all_of(in.pairs.begin(), in.pairs.end(), [&](const Pair& q) {
-                             return q.j < p.size();
-                           });
-  const std::vector<ContactHistory> pair_hist = lists_match ? pair_histories(m) : std::vector<ContactHistory>{};
-  const std::vector<ContactHistory> wall_hist = lists_match ? wall_histories(m) : std::vector<ContactHistory>{};
+  const bool lists_match =
+      in.built || in.pairs.empty() ||
+      std::all_of(in.pairs.begin(), in.pairs.end(), [&](const Pair& q) { return q.j < p.size(); });
+  const std::vector<ContactHistory> pair_hist =
+      lists_match ? pair_histories(m) : std::vector<ContactHistory>{};
+  const std::vector<ContactHistory> wall_hist =
+      lists_match ? wall_histories(m) : std::vector<ContactHistory>{};
   if (m.skin <= 0.0) m.skin = default_skin(p);
   if (p.size() > 0 && reorder_now && m.reorder) {
     const double rmax = *std::max_element(p.r.begin(), p.r.end());
@@ -218,7 +293,8 @@ bool update_neighbors(Model& m) {
     double moved = 0.0;
     const Particles& p = m.particles;
 #pragma omp parallel for reduction(max : moved) schedule(static) if (p.size() > 4096)
-    for (size_t k = 0; k < p.size(); ++k) moved = std::max(moved, (p.x[k] - p.x_ref[k]).squaredNorm());
+    for (size_t k = 0; k < p.size(); ++k)
+      moved = std::max(moved, (p.x[k] - p.x_ref[k]).squaredNorm());
     // Walls move too: a wall that has travelled half the skin may meet particles not listed.
     if (in.wall_point_at_build.size() != m.walls.size()) {
       stale = true;
@@ -233,6 +309,8 @@ bool update_neighbors(Model& m) {
   return true;
 }
 
-void invalidate_neighbors(Model& m) { m.interactions.built = false; }
+void invalidate_neighbors(Model& m) {
+  m.interactions.built = false;
+}
 
 } // namespace rj

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -25,7 +26,17 @@ Stiffness particle_stiffness(const Model& m) {
     s.rot[i] += ks * p.r[i] * p.r[i];
     s.rot[j] += ks * p.r[j] * p.r[j];
   };
+  const SmoothJointProperties& sj = m.material.smooth_joint;
+  const double lambda = m.material.bond.radius_multiplier;
   for (const Pair& q : in.pairs) {
+    if (q.joint >= 0) {
+      // A smooth joint carries no moment: translation only.
+      const double rb = lambda * std::min(p.r[q.i], p.r[q.j]);
+      const double area = std::numbers::pi * rb * rb;
+      s.trans[q.i] += (sj.normal_stiffness + sj.shear_stiffness) * area;
+      s.trans[q.j] += (sj.normal_stiffness + sj.shear_stiffness) * area;
+      continue;
+    }
     const double kn = c.normal_stiffness(p.r[q.i], p.r[q.j]);
     add_pair(q.i, q.j, kn, kn / c.stiffness_ratio);
   }

@@ -1,0 +1,119 @@
+#pragma once
+// Smooth joint (Mas Ivars et al. 2011; Itasca's smoothjoint): two particles on opposite sides
+// of a joint interact along the joint plane of unit normal nj, whatever their centre line.
+//   A = pi (lambda min(R1,R2))^2; kn, ks per unit area.
+//   Fn = kn A (dn + dilation)       dn the normal overlap across the joint (geometric)
+//   Fs* = Fs - ks A dds             dds the shear displacement increment in the joint plane
+// Unbonded: open (no force) when Fn <= 0; slips when |Fs*| > mu Fn: Fs = mu Fn Fs*/|Fs*|, and
+// dilation opens it by the slip times tan(psi). Bonded: carries tension; breaks in tension when
+// -Fn/A >= sigma_c, in shear when |Fs|/A >= c + (Fn/A) mu, and is unbonded from then on.
+// No moment is carried: the force acts through the centres.
+#include <cmath>
+#include <cstdint>
+#include <utility>
+
+#include "contact/crack.hpp"
+#include "model/vec.hpp"
+
+namespace rj {
+
+struct SmoothJointProperties {
+  double normal_stiffness = 0.0; // kn (Pa/m)
+  double shear_stiffness = 0.0;  // ks (Pa/m)
+  double friction = 0.0;         // mu = tan(phi_j)
+  double dilation_angle = 0.0;   // psi (rad)
+  double tensile_strength = 0.0; // bonded smooth joint: sigma_c (Pa); 0 unbonded
+  double shear_strength = 0.0;   // bonded smooth joint: cohesion c (Pa)
+};
+
+enum class JointState : uint8_t { open = 0, sticking = 1, sliding = 2, bonded = 3 };
+const char* joint_state_name(JointState s);
+
+struct SmoothJoint {
+  uint32_t i = 0, j = 0;           // particle indices, i < j (reordered with the particles)
+  Vec3 normal = Vec3::UnitZ();     // joint normal, unit, from i's side of the joint to j's
+  double normal_force = 0.0;       // N, compression positive
+  Vec3 shear_force = Vec3::Zero(); // N, on j, in the joint plane
+  double dilation = 0.0;           // m: opening that slip with dilation has added
+  double tensile_strength = 0.0;   // Pa, while bonded
+  double shear_strength = 0.0;     // Pa (cohesion), while bonded
+  bool bonded = false;
+  CrackMode broken = CrackMode::none; // how its bond broke, if it had one
+  JointState state = JointState::open;
+
+  // Advances the joint by one step: overlap is the normal overlap across the joint (m, > 0
+  // pressed together), shear the displacement increment of j relative to i in the joint plane
+  // (m), area the contact area (m2). Returns the force on j (i gets the opposite).
+  Vec3 update(double overlap, const Vec3& shear, double area, const SmoothJointProperties& p) {
+    const double kn = p.normal_stiffness * area, ks = p.shear_stiffness * area;
+    const Vec3 trial = shear_force - ks * shear;
+    if (bonded) {
+      normal_force = kn * overlap;
+      shear_force = trial;
+      const CrackMode mode = failure(area, p.friction);
+      if (mode == CrackMode::none) {
+        state = JointState::bonded;
+        return normal_force * normal + shear_force;
+      }
+      bonded = false; // and from this step on the unbonded rules hold
+      broken = mode;
+    }
+    const double fn = kn * (overlap + dilation);
+    if (fn <= 0.0) {
+      separate();
+      return Vec3::Zero();
+    }
+    shear_force = trial;
+    const double limit = p.friction * fn;
+    const double fs = shear_force.norm();
+    if (fs > limit) {
+      shear_force *= fs > 0.0 ? limit / fs : 0.0;
+      const double slip = ks > 0.0 ? (fs - limit) / ks : 0.0;
+      dilation += slip * std::tan(p.dilation_angle);
+      state = JointState::sliding;
+    } else {
+      state = JointState::sticking;
+    }
+    normal_force = kn * (overlap + dilation);
+    return normal_force * normal + shear_force;
+  }
+
+  // The mode in which the bonded state breaks, or none.
+  CrackMode failure(double area, double friction) const {
+    if (-normal_force >= tensile_strength * area) return CrackMode::tension;
+    if (shear_force.norm() >= shear_strength * area + normal_force * friction)
+      return CrackMode::shear;
+    return CrackMode::none;
+  }
+
+  // The particles no longer touch: an unbonded joint forgets its forces.
+  void separate() {
+    normal_force = 0.0;
+    shear_force.setZero();
+    dilation = 0.0;
+    state = JointState::open;
+  }
+
+  // Exchanges the roles of i and j: the normal and the force on j reverse.
+  void swap_ends() {
+    std::swap(i, j);
+    normal = -normal;
+    shear_force = -shear_force;
+  }
+};
+
+inline const char* joint_state_name(JointState s) {
+  switch (s) {
+  case JointState::open:
+    return "open";
+  case JointState::sticking:
+    return "sticking";
+  case JointState::sliding:
+    return "sliding";
+  case JointState::bonded:
+    return "bonded";
+  }
+  return "?";
+}
+
+} // namespace rj
