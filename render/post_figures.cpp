@@ -1,0 +1,250 @@
+#include "render/post_figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <stdexcept>
+
+#include "io/vtk_xml.hpp"
+#include "render/camera.hpp"
+#include "render/colormap.hpp"
+#include "render/scene_renderer.hpp"
+
+namespace rj::render {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kMPa = 1e6;
+constexpr double kMm = 1e-3;
+constexpr double kDeg = std::numbers::pi / 180;
+
+std::string number_label(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+// A run's colour in every chart: the same run has the same colour in the curves.
+Rgb run_colour(size_t i) {
+  return categorical(static_cast<int>(i));
+}
+
+std::string file_stem(std::string name) {
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+  return name;
+}
+
+} // namespace
+
+std::vector<std::string> run_labels(const post::Analysis& a) {
+  std::map<double, int> count;
+  for (const post::Run& r : a.runs) ++count[r.summary.normal_stress_pa];
+  std::vector<std::string> labels;
+  for (const post::Run& r : a.runs) {
+    std::string label = number_label(r.summary.normal_stress_pa / kMPa) + " MPa";
+    if (count[r.summary.normal_stress_pa] > 1) label += " (" + r.name + ")";
+    labels.push_back(label);
+  }
+  return labels;
+}
+
+ChartSpec shear_curves_chart(const post::Analysis& a, const PostFigureOptions& o) {
+  ChartSpec spec;
+  spec.title = "Shear stress against shear displacement";
+  spec.x_title = "shear displacement (mm)";
+  spec.y_title = "shear stress (MPa)";
+  spec.width = o.chart_width;
+  spec.height = o.chart_height;
+  const std::vector<std::string> labels = run_labels(a);
+  for (size_t i = 0; i < a.runs.size(); ++i) {
+    ChartSeries s;
+    s.label = labels[i];
+    s.colour = run_colour(i);
+    for (const post::CurveSample& c : a.runs[i].curve) {
+      s.x.push_back(c.shear_displacement_m / kMm);
+      s.y.push_back(c.shear_stress_pa / kMPa);
+    }
+    spec.series.push_back(std::move(s));
+  }
+  return spec;
+}
+
+ChartSpec dilation_curves_chart(const post::Analysis& a, const PostFigureOptions& o) {
+  ChartSpec spec;
+  spec.title = "Normal displacement (dilation) against shear displacement";
+  spec.x_title = "shear displacement (mm)";
+  spec.y_title = "normal displacement (mm)";
+  spec.legend_corner = ChartSpec::Corner::top_left; // dilation rises to the right
+  spec.width = o.chart_width;
+  spec.height = o.chart_height;
+  const std::vector<std::string> labels = run_labels(a);
+  for (size_t i = 0; i < a.runs.size(); ++i) {
+    ChartSeries s;
+    s.label = labels[i];
+    s.colour = run_colour(i);
+    for (const post::CurveSample& c : a.runs[i].curve) {
+      s.x.push_back(c.shear_displacement_m / kMm);
+      s.y.push_back(c.normal_displacement_m / kMm);
+    }
+    spec.series.push_back(std::move(s));
+  }
+  return spec;
+}
+
+ChartSpec envelope_chart(const post::Analysis& a, const PostFigureOptions& o) {
+  ChartSpec spec;
+  spec.title = "Peak shear strength envelope";
+  spec.x_title = "normal stress (MPa)";
+  spec.y_title = "peak shear stress (MPa)";
+  spec.legend_corner = ChartSpec::Corner::top_left; // envelopes rise to the right
+  spec.width = o.chart_width;
+  spec.height = o.chart_height;
+  double smax = 0, tmax = 0;
+  for (const post::EnvelopePoint& p : a.points) {
+    smax = std::max(smax, p.normal_stress_pa);
+    tmax = std::max(tmax, p.shear_stress_pa);
+  }
+  const double x_hi = 1.1 * smax;
+  // Fitted curves may rise faster than the points: the axis shows them up to the last point.
+  tmax = std::max({tmax, a.mohr_coulomb.shear_stress(smax), a.patton.shear_stress(smax)});
+  if (a.barton) tmax = std::max(tmax, a.barton->shear_stress(smax));
+  if (a.barton_z2)
+    tmax = std::max(tmax, *std::max_element(a.barton_z2->shear_stress_pa.begin(),
+                                            a.barton_z2->shear_stress_pa.end()));
+  double y_lo = 0;
+  if (a.mohr_coulomb.cohesion_pa < 0) y_lo = 1.1 * a.mohr_coulomb.cohesion_pa;
+  spec.x_range = std::make_pair(0.0, x_hi / kMPa);
+  spec.y_range = std::make_pair(y_lo / kMPa, std::max(1.15 * tmax, 1e-9) / kMPa);
+  const double y_cap = 1.5 * spec.y_range->second * kMPa;
+
+  const int n = 200;
+  auto curve = [&](const std::string& label, Rgb colour, ChartStyle style, auto&& tau,
+                   double from) {
+    ChartSeries s;
+    s.label = label;
+    s.colour = colour;
+    s.style = style;
+    for (int k = 0; k <= n; ++k) {
+      const double sn = from + (x_hi - from) * k / n;
+      const double t = tau(sn);
+      if (!std::isfinite(t) || t > y_cap || t < -y_cap) continue;
+      s.x.push_back(sn / kMPa);
+      s.y.push_back(t / kMPa);
+    }
+    if (!s.x.empty()) spec.series.push_back(std::move(s));
+  };
+  const post::MohrCoulombFit& mc = a.mohr_coulomb;
+  curve(
+      "Mohr-Coulomb: c " + number_label(mc.cohesion_pa / kMPa) + " MPa, phi " +
+          number_label(mc.friction_angle / kDeg) + " deg",
+      categorical(0), ChartStyle::line, [&](double s) { return mc.shear_stress(s); }, 0.0);
+  const post::PattonFit& pt = a.patton;
+  std::string patton = "Patton: phi_b + i " + number_label(pt.total_angle / kDeg) + " deg";
+  if (pt.asperity_angle) patton += " (i " + number_label(*pt.asperity_angle / kDeg) + " deg)";
+  curve(
+      patton, categorical(1), ChartStyle::line, [&](double s) { return pt.shear_stress(s); }, 0.0);
+  // Barton's angle grows without bound as the normal stress falls: start a little above zero.
+  const double start = x_hi / n;
+  if (a.barton) {
+    const post::BartonFit& b = *a.barton;
+    curve(
+        "Barton: JRC " + number_label(b.jrc) + " (fitted)", categorical(2), ChartStyle::line,
+        [&](double s) {
+          const double th = post::barton_angle(s, b.jrc, b.jcs_pa, b.basic_friction);
+          return th < std::numbers::pi / 2 && th > -std::numbers::pi / 2 ? b.shear_stress(s) : NAN;
+        },
+        start);
+  }
+  if (a.barton_z2 && a.barton) {
+    const post::BartonFit& b = *a.barton;
+    const double jrc = a.barton_z2->jrc;
+    curve(
+        "Barton: JRC " + number_label(jrc) + " from Z2", categorical(3), ChartStyle::dashed,
+        [&](double s) {
+          const double th = post::barton_angle(s, jrc, b.jcs_pa, b.basic_friction);
+          return th < std::numbers::pi / 2 && th > -std::numbers::pi / 2
+                     ? post::barton_shear_stress(s, jrc, b.jcs_pa, b.basic_friction)
+                     : NAN;
+        },
+        start);
+  }
+  ChartSeries measured;
+  measured.label = "measured peaks";
+  measured.colour = {0, 0, 0};
+  measured.style = ChartStyle::points;
+  measured.marker_px = 12;
+  for (const post::EnvelopePoint& p : a.points) {
+    measured.x.push_back(p.normal_stress_pa / kMPa);
+    measured.y.push_back(p.shear_stress_pa / kMPa);
+  }
+  spec.series.push_back(std::move(measured));
+  return spec;
+}
+
+Image damage_map(const fs::path& state_file, const PostFigureOptions& o, std::string& used,
+                 const std::function<void(const std::string&)>& warn) {
+  const vtk::PolyData state = vtk::read_vtp(state_file);
+  std::string errors;
+  for (const std::string& by : o.damage_colourings) {
+    Scene scene;
+    try {
+      scene = state_scene(state, {by, std::nullopt});
+    } catch (const std::exception& e) {
+      if (!errors.empty()) errors += "; ";
+      errors += by;
+      errors += ": ";
+      errors += e.what();
+      continue;
+    }
+    if (warn && !errors.empty())
+      warn(state_file.string() + ": damage map coloured by '" + by + "' (" + errors + ")");
+    scene.background = {255, 255, 255};
+    scene.scale_bar = true;
+    const auto bounds = scene.bounds();
+    const Camera camera =
+        camera_for(View::iso, bounds, static_cast<double>(o.map_width) / o.map_height, 0.05,
+                   right_strip_reserve(scene));
+    used = by;
+    return render_scene(scene, camera, o.map_width, o.map_height);
+  }
+  throw std::runtime_error(state_file.string() + ": no colouring can draw it (" + errors + ")");
+}
+
+std::vector<DrawnFigure> draw_post_figures(const post::Analysis& a, const PostFigureOptions& o,
+                                           const std::function<void(const std::string&)>& warn) {
+  std::vector<DrawnFigure> figures;
+  auto chart = [&](const ChartSpec& spec, const std::string& kind, const std::string& file) {
+    figures.push_back({{kind, file, spec.title, ""}, render_chart(spec).image});
+  };
+  chart(envelope_chart(a, o), "envelope", "envelope.png");
+  chart(shear_curves_chart(a, o), "shear_curves", "shear_curves.png");
+  chart(dilation_curves_chart(a, o), "dilation_curves", "dilation_curves.png");
+  const std::vector<std::string> labels = run_labels(a);
+  for (size_t i = 0; i < a.runs.size(); ++i) {
+    const post::Run& run = a.runs[i];
+    if (run.final_state.empty()) continue;
+    std::string used;
+    Image image = damage_map(run.final_state, o, used, warn);
+    figures.push_back(
+        {{"damage", "damage_" + std::to_string(i + 1) + "_" + file_stem(run.name) + ".png",
+          "Final state of " + run.name + " (" + labels[i] + "), coloured by " + used, run.name},
+         std::move(image)});
+  }
+  return figures;
+}
+
+std::vector<post::Figure> write_figures(const fs::path& dir,
+                                        const std::vector<DrawnFigure>& figures) {
+  std::vector<post::Figure> list;
+  for (const DrawnFigure& f : figures) {
+    write_png(dir / f.figure.file, f.image);
+    list.push_back(f.figure);
+  }
+  return list;
+}
+
+} // namespace rj::render

@@ -1,0 +1,56 @@
+#pragma once
+// The figures of an rj-post report: shear stress and dilation against shear displacement (one
+// line per run), the strength envelope with the fitted curves, and a damage map of each run's
+// final state. Charts are drawn by chart.hpp, damage maps by state_scene + SceneRenderer (what
+// rj-render draws).
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "post/report.hpp"
+#include "render/chart.hpp"
+#include "render/state_scene.hpp"
+
+namespace rj::render {
+
+struct PostFigureOptions {
+  int chart_width = 1000, chart_height = 650; // pixels
+  int map_width = 900, map_height = 600;      // pixels
+  // Colourings tried in order for the damage map; the first the render library can draw from
+  // the file is used (the others' errors are reported through warn).
+  std::vector<std::string> damage_colourings = {"damage", "cracks", "joint-state", "side", "none"};
+};
+
+// The chart specifications, in display units (mm, MPa), without drawing them.
+ChartSpec shear_curves_chart(const post::Analysis& analysis, const PostFigureOptions& options);
+ChartSpec dilation_curves_chart(const post::Analysis& analysis, const PostFigureOptions& options);
+ChartSpec envelope_chart(const post::Analysis& analysis, const PostFigureOptions& options);
+
+// The legend label of each run: its normal stress ("5 MPa"), with the run's name when two runs
+// share a normal stress.
+std::vector<std::string> run_labels(const post::Analysis& analysis);
+
+// Draws the damage map of a final state file with the first colouring that works; returns the
+// image and sets used to the colouring's name. Throws std::runtime_error naming the file when
+// it cannot be read or none of the colourings can draw it.
+Image damage_map(const std::filesystem::path& state, const PostFigureOptions& options,
+                 std::string& used, const std::function<void(const std::string&)>& warn = {});
+
+struct DrawnFigure {
+  post::Figure figure;
+  Image image;
+};
+
+// Draws every figure in memory (nothing is written, so bad input fails before any output):
+// the envelope, the two curve charts, and a damage map for each run with a final state.
+// Throws std::runtime_error naming the file when a final state cannot be read or drawn.
+std::vector<DrawnFigure> draw_post_figures(const post::Analysis& analysis,
+                                           const PostFigureOptions& options,
+                                           const std::function<void(const std::string&)>& warn);
+
+// Writes the PNGs into dir (which must exist), each atomically, and lists them for the report.
+std::vector<post::Figure> write_figures(const std::filesystem::path& dir,
+                                        const std::vector<DrawnFigure>& figures);
+
+} // namespace rj::render

@@ -1,0 +1,181 @@
+// Reading rj-shear's run and series directories: values come back, series expand into their
+// runs, and malformed input is refused with one line naming the file and the problem.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <stdexcept>
+
+#include "post/report.hpp"
+#include "post/run_series.hpp"
+#include "test_post_fixtures.hpp"
+
+using namespace rj::post;
+using namespace post_test;
+
+namespace {
+
+std::string error_of(auto&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "no exception";
+}
+
+void replace_in(const fs::path& file, const std::string& from, const std::string& to) {
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string s = ss.str();
+  const size_t at = s.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  s.replace(at, from.size(), to);
+  in.close();
+  std::ofstream(file) << s;
+}
+
+class PostSeries : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir = fresh_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  fs::path dir;
+};
+
+} // namespace
+
+TEST_F(PostSeries, RunReadsBack) {
+  RunSpec s;
+  s.normal_stress_pa = 5e6;
+  s.peak_shear_stress_pa = 4.2e6;
+  s.samples = 40;
+  s.final_state = true;
+  write_run(dir / "r1", s);
+  const rj::post::Run run = read_run(dir / "r1");
+  EXPECT_EQ(run.name, "r1");
+  EXPECT_DOUBLE_EQ(run.summary.normal_stress_pa, 5e6);
+  EXPECT_DOUBLE_EQ(run.summary.peak_shear_stress_pa, 4.2e6);
+  EXPECT_DOUBLE_EQ(run.summary.residual_shear_stress_pa, 0.7 * 4.2e6);
+  EXPECT_EQ(run.summary.cracks.tension, 12);
+  EXPECT_EQ(run.summary.cracks.off_joint, 4);
+  EXPECT_EQ(run.summary.specimen, "specimens/granite_joint.vtp");
+  ASSERT_EQ(run.curve.size(), 40u);
+  EXPECT_DOUBLE_EQ(run.curve.back().shear_displacement_m, 3e-3);
+  EXPECT_DOUBLE_EQ(run.curve.front().normal_stress_pa, 5e6);
+  EXPECT_EQ(run.curve.back().joints_bonded, 100 - 39);
+  EXPECT_EQ(run.final_state, dir / "r1" / "final.vtp");
+}
+
+TEST_F(PostSeries, SeriesExpandsInOrder) {
+  write_series(dir / "s", specs_for({1e6, 10e6, 5e6}, [](double sn) { return 0.8 * sn; }));
+  write_run(dir / "extra", RunSpec{});
+  std::vector<std::string> warnings;
+  const std::vector<rj::post::Run> runs =
+      read_inputs({dir / "s", dir / "extra"}, [&](const std::string& w) { warnings.push_back(w); });
+  ASSERT_EQ(runs.size(), 4u);
+  EXPECT_EQ(runs[0].name, "s/sn_1MPa");
+  EXPECT_EQ(runs[1].name, "s/sn_10MPa");
+  EXPECT_DOUBLE_EQ(runs[1].summary.normal_stress_pa, 10e6);
+  EXPECT_EQ(runs[3].name, "extra");
+  EXPECT_TRUE(warnings.empty());
+  // analyse() orders by normal stress.
+  const Analysis a = analyse(runs, {});
+  EXPECT_DOUBLE_EQ(a.points[0].normal_stress_pa, 1e6);
+  EXPECT_DOUBLE_EQ(a.points[3].normal_stress_pa, 10e6);
+}
+
+TEST_F(PostSeries, SeriesRowDisagreeingWithSummaryWarns) {
+  write_series(dir / "s", specs_for({1e6, 2e6}, [](double sn) { return 0.8 * sn; }));
+  replace_in(dir / "s" / "series.csv", "1000000,0,800000", "1000000,0,900000");
+  std::vector<std::string> warnings;
+  const auto runs = read_series(dir / "s", [&](const std::string& w) { warnings.push_back(w); });
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("peak_shear_stress_pa"), std::string::npos);
+  EXPECT_DOUBLE_EQ(runs[0].summary.peak_shear_stress_pa, 0.8e6);
+}
+
+TEST_F(PostSeries, MissingDirectories) {
+  EXPECT_NE(error_of([&] { read_inputs({dir / "nope"}); }).find("nope: no such directory"),
+            std::string::npos);
+  fs::create_directories(dir / "empty");
+  EXPECT_NE(error_of([&] { read_inputs({dir / "empty"}); }).find("neither a run directory"),
+            std::string::npos);
+  write_series(dir / "s", specs_for({1e6, 2e6}, [](double sn) { return sn; }));
+  fs::remove_all(dir / "s" / "sn_2MPa");
+  const std::string e = error_of([&] { read_inputs({dir / "s"}); });
+  EXPECT_NE(e.find("series.csv:3: run directory"), std::string::npos) << e;
+  EXPECT_NE(error_of([&] { read_inputs({}); }).find("no run or series directory"),
+            std::string::npos);
+}
+
+TEST_F(PostSeries, SameRunTwice) {
+  write_run(dir / "r", RunSpec{});
+  EXPECT_NE(error_of([&] {
+              read_inputs({dir / "r", dir / "r/."});
+            }).find("given twice"),
+            std::string::npos);
+}
+
+TEST_F(PostSeries, MalformedCurve) {
+  write_run(dir / "r", RunSpec{});
+  const fs::path csv = dir / "r" / "curve.csv";
+  replace_in(csv, "shear_stress_pa,", "tau,");
+  std::string e = error_of([&] { read_run(dir / "r"); });
+  EXPECT_NE(e.find("curve.csv: header is"), std::string::npos) << e;
+
+  write_run(dir / "r", RunSpec{});
+  { std::ofstream(csv, std::ios::app) << "1,2,3\n"; }
+  e = error_of([&] { read_run(dir / "r"); });
+  EXPECT_NE(e.find("curve.csv:62: 3 fields, expected 12"), std::string::npos) << e;
+
+  write_run(dir / "r", RunSpec{});
+  { std::ofstream(csv, std::ios::app) << "1,2,abc,4,5,6,7,8,9,10,11,12\n"; }
+  e = error_of([&] { read_run(dir / "r"); });
+  EXPECT_NE(e.find("curve.csv:62: normal_displacement_m 'abc' is not a number"), std::string::npos)
+      << e;
+
+  write_run(dir / "r", RunSpec{});
+  { std::ofstream(csv, std::ios::app) << "1,2,3,nan,5,6,7,8,9,10,11,12\n"; }
+  e = error_of([&] { read_run(dir / "r"); });
+  EXPECT_NE(e.find("curve.csv:62: shear_stress_pa is nan (not finite)"), std::string::npos) << e;
+
+  std::ofstream(csv) << "time_s,shear_displacement_m,normal_displacement_m,shear_stress_pa,"
+                        "normal_stress_pa,cracks_tension,cracks_shear,cracks_on_joint,"
+                        "joints_bonded,joints_sticking,joints_sliding,joints_open\n";
+  e = error_of([&] { read_run(dir / "r"); });
+  EXPECT_NE(e.find("no data rows"), std::string::npos) << e;
+  fs::remove(csv);
+  e = error_of([&] { read_run(dir / "r"); });
+  EXPECT_NE(e.find("curve.csv: no such file"), std::string::npos) << e;
+}
+
+TEST_F(PostSeries, MalformedSummary) {
+  write_run(dir / "r", RunSpec{});
+  const fs::path js = dir / "r" / "summary.json";
+  replace_in(js, "\"peak_shear_stress_pa\": 800000.0", "\"peak_shear_stress_pa\": null");
+  std::string e = error_of([&] { read_run(dir / "r"); });
+  EXPECT_NE(e.find("summary.json: 'peak_shear_stress_pa' is null"), std::string::npos) << e;
+
+  write_run(dir / "r", RunSpec{});
+  replace_in(js, "\"on_joint\"", "\"onjoint\"");
+  e = error_of([&] { read_run(dir / "r"); });
+  EXPECT_NE(e.find("missing key 'cracks.on_joint'"), std::string::npos) << e;
+
+  std::ofstream(js) << "{ not json";
+  e = error_of([&] { read_run(dir / "r"); });
+  EXPECT_NE(e.find("summary.json: not valid JSON"), std::string::npos) << e;
+}
+
+TEST_F(PostSeries, SurfaceReport) {
+  std::ofstream(dir / "s.json") << R"({"z2_x": 0.2, "z2_y": 0.1, "sampling_interval_m": 0.0005,
+                                      "jrc_x": 9.5})";
+  const SurfaceRoughness s = read_surface_report(dir / "s.json");
+  EXPECT_DOUBLE_EQ(s.z2, 0.2);
+  EXPECT_DOUBLE_EQ(s.sampling_interval_m, 0.0005);
+  EXPECT_NEAR(s.jrc, 32.2 + 32.47 * std::log10(0.2), 1e-12);
+  std::ofstream(dir / "bad.json") << R"({"z2_y": 0.1})";
+  EXPECT_NE(error_of([&] { read_surface_report(dir / "bad.json"); }).find("missing key 'z2_x'"),
+            std::string::npos);
+}
