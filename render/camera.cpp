@@ -107,4 +107,13 @@ double pixels_per_metre(const Camera& camera, int image_height) {
   return image_height / (2.0 * camera.parallel_scale);
 }
 
+std::array<double, 2> project(const Camera& camera, const Vec3& point, int width, int height) {
+  const double ppm = pixels_per_metre(camera, height);
+  const Vec3 forward = unit(sub(camera.focal_point, camera.position));
+  const Vec3 right = unit(cross(forward, camera.view_up));
+  const Vec3 up = cross(right, forward);
+  const Vec3 d = sub(point, camera.focal_point);
+  return {width / 2.0 + dot(d, right) * ppm, height / 2.0 - dot(d, up) * ppm};
+}
+
 } // namespace rj::render

@@ -44,4 +44,9 @@ Plane section_plane(const std::array<double, 6>& bounds);
 // Image pixels per metre in the view plane of a parallel camera.
 double pixels_per_metre(const Camera& camera, int image_height);
 
+// Where a point appears in an image of the given size seen by a parallel camera: {x, y} in
+// pixels from the top-left corner (pixel (i, j) covers [i, i+1) x [j, j+1)).
+std::array<double, 2> project(const Camera& camera, const Vec3& point, int image_width,
+                              int image_height);
+
 } // namespace rj::render

@@ -60,6 +60,8 @@ void Scene::validate() const {
       if (!(norm(n) > 0.0) || !std::isfinite(norm(n)))
         throw std::invalid_argument(what + ": zero or non-finite normal");
     if (d.segments < 3) throw std::invalid_argument(what + ": fewer than 3 segments per disc");
+    if (!(d.thickness >= 0.0) || !std::isfinite(d.thickness))
+      throw std::invalid_argument(what + ": bad thickness");
   }
   for (size_t k = 0; k < meshes.size(); ++k) {
     const Mesh& m = meshes[k];
@@ -87,6 +89,16 @@ void Scene::validate() const {
   }
 }
 
+bool Scene::has_geometry() const {
+  auto any = [](const auto& sets, auto count) {
+    return std::any_of(sets.begin(), sets.end(), [&](const auto& x) { return count(x) > 0; });
+  };
+  return any(spheres, [](const Spheres& s) { return s.centres.size(); }) ||
+         any(discs, [](const Discs& d) { return d.centres.size(); }) ||
+         any(meshes, [](const Mesh& m) { return m.polygon_count(); }) ||
+         any(lines, [](const Lines& l) { return l.segments.size(); });
+}
+
 void Scene::add_geometry(const Scene& other) {
   spheres.insert(spheres.end(), other.spheres.begin(), other.spheres.end());
   discs.insert(discs.end(), other.discs.begin(), other.discs.end());
@@ -111,6 +123,10 @@ std::array<double, 6> Scene::bounds() const {
     for (const Vec3& p : m.points) grow(p, 0.0);
   for (const Lines& l : lines)
     for (const Vec3& p : l.points) grow(p, 0.0);
+  if (frame) {
+    grow({(*frame)[0], (*frame)[2], (*frame)[4]}, 0.0);
+    grow({(*frame)[1], (*frame)[3], (*frame)[5]}, 0.0);
+  }
   if (b[0] > b[1]) throw std::runtime_error("nothing to draw: the scene is empty");
   return b;
 }
@@ -132,6 +148,7 @@ Scene section(const Scene& scene, const Plane& plane) {
   out.meshes = scene.meshes;
   out.lines = scene.lines;
   out.clip = Plane{plane.origin, n};
+  out.frame = scene.frame;
 
   for (const Spheres& s : scene.spheres) {
     // A flat-shaded sphere of the cut radius centred in the plane, seen along the normal, is
@@ -152,11 +169,14 @@ Scene section(const Scene& scene, const Plane& plane) {
   for (const Discs& d : scene.discs) {
     Discs kept;
     kept.segments = d.segments;
+    kept.thickness = d.thickness;
     for (size_t i = 0; i < d.centres.size(); ++i) {
       const double nl = norm(d.normals[i]);
       const double c = dot(d.normals[i], n) / nl;
-      // The disc reaches the plane when its centre is within r·sin(angle between normals).
-      const double reach = d.radii[i] * std::sqrt(std::max(0.0, 1.0 - c * c));
+      // The disc reaches the plane when its centre is within r·sin(angle between normals)
+      // (plus half a cylinder's height times the cosine).
+      const double reach =
+          d.radii[i] * (std::sqrt(std::max(0.0, 1.0 - c * c)) + 0.5 * d.thickness * std::abs(c));
       if (std::abs(distance(d.centres[i])) > reach) continue;
       kept.centres.push_back(d.centres[i]);
       kept.normals.push_back(d.normals[i]);

@@ -32,6 +32,9 @@ struct Discs {
   std::vector<double> radii;
   std::vector<Rgb> colours;
   int segments = 24; // polygon edges per disc
+  // > 0: each disc is a short cylinder of height thickness x its radius, centred on the disc,
+  // so that it stays visible edge-on (smooth-joint contacts in a section).
+  double thickness = 0.0;
 };
 
 // Polygons (triangles or more vertices, convex) with one colour per polygon: the joint surface
@@ -86,12 +89,18 @@ struct Scene {
   bool scale_bar = false;
   // Meshes and lines keep only the half space the plane's normal points into.
   std::optional<Plane> clip;
+  // Bounds {xmin, xmax, ymin, ymax, zmin, zmax} that bounds() includes besides the geometry:
+  // the specimen's box when its particles are not drawn (cracks, joint states), so that the
+  // camera frames the whole specimen. A scene with frame bounds may have no geometry at all.
+  std::optional<std::array<double, 6>> frame;
 
+  // Whether there is anything to draw (frame aside).
+  bool has_geometry() const;
   // Appends other's spheres, discs, meshes and lines (not its annotations or settings).
   void add_geometry(const Scene& other);
 
-  // Axis-aligned bounds {xmin, xmax, ymin, ymax, zmin, zmax} of everything, radii included.
-  // Throws std::runtime_error if the scene is empty.
+  // Axis-aligned bounds {xmin, xmax, ymin, ymax, zmin, zmax} of everything, radii included,
+  // and of frame. Throws std::runtime_error if the scene is empty and has no frame.
   std::array<double, 6> bounds() const;
 
   // Throws std::invalid_argument naming the item when sizes disagree, indices are out of range,

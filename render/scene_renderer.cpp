@@ -36,6 +36,7 @@ struct SceneRenderer::Props {
   bool has_colour_bar = false;
   ColourBar colour_bar;
   std::vector<LegendEntry> legend;
+  bool set = false; // a scene was set (it may have only a frame and annotations)
 };
 
 namespace {
@@ -158,8 +159,15 @@ vtkSmartPointer<vtkProp> polygon_actor(const std::vector<Vec3>& points,
 vtkSmartPointer<vtkProp> disc_actor(const Discs& d, const std::optional<Plane>& clip) {
   std::vector<Vec3> points;
   std::vector<int64_t> ends, conn;
+  std::vector<Rgb> colours;
   const int m = d.segments;
-  points.reserve(d.centres.size() * m);
+  const bool solid = d.thickness > 0.0;
+  points.reserve(d.centres.size() * m * (solid ? 2 : 1));
+  auto polygon = [&](std::initializer_list<int64_t> ids, Rgb colour) {
+    conn.insert(conn.end(), ids);
+    ends.push_back(static_cast<int64_t>(conn.size()));
+    colours.push_back(colour);
+  };
   for (size_t i = 0; i < d.centres.size(); ++i) {
     const Vec3& n0 = d.normals[i];
     const double len = std::sqrt(n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2]);
@@ -170,19 +178,35 @@ vtkSmartPointer<vtkProp> disc_actor(const Discs& d, const std::optional<Plane>& 
     const double ul = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     for (double& c : u) c /= ul;
     const Vec3 v{n[1] * u[2] - n[2] * u[1], n[2] * u[0] - n[0] * u[2], n[0] * u[1] - n[1] * u[0]};
-    const Vec3& c = d.centres[i];
     const double r = d.radii[i];
+    const Rgb colour = d.colours.size() == 1 ? d.colours[0] : d.colours[i];
+    // A flat disc is one face; a cylinder has two caps and m side quads.
+    const int faces = solid ? 2 : 1;
+    const double h = solid ? 0.5 * d.thickness * r : 0.0;
     const int64_t first = static_cast<int64_t>(points.size());
-    for (int k = 0; k < m; ++k) {
-      const double t = 2.0 * M_PI * k / m;
-      const double cu = r * std::cos(t), sv = r * std::sin(t);
-      points.push_back({c[0] + cu * u[0] + sv * v[0], c[1] + cu * u[1] + sv * v[1],
-                        c[2] + cu * u[2] + sv * v[2]});
-      conn.push_back(first + k);
+    for (int f = 0; f < faces; ++f) {
+      const double off = f == 0 ? h : -h;
+      const Vec3 c{d.centres[i][0] + off * n[0], d.centres[i][1] + off * n[1],
+                   d.centres[i][2] + off * n[2]};
+      for (int k = 0; k < m; ++k) {
+        const double t = 2.0 * M_PI * k / m;
+        const double cu = r * std::cos(t), sv = r * std::sin(t);
+        points.push_back({c[0] + cu * u[0] + sv * v[0], c[1] + cu * u[1] + sv * v[1],
+                          c[2] + cu * u[2] + sv * v[2]});
+      }
     }
-    ends.push_back(static_cast<int64_t>(conn.size()));
+    for (int f = 0; f < faces; ++f) {
+      for (int k = 0; k < m; ++k) conn.push_back(first + f * m + k);
+      ends.push_back(static_cast<int64_t>(conn.size()));
+      colours.push_back(colour);
+    }
+    if (solid)
+      for (int k = 0; k < m; ++k) {
+        const int64_t k1 = (k + 1) % m;
+        polygon({first + k, first + k1, first + m + k1, first + m + k}, colour);
+      }
   }
-  return polygon_actor(points, ends, conn, d.colours, true, 1.0, clip);
+  return polygon_actor(points, ends, conn, colours, true, 1.0, clip);
 }
 
 vtkSmartPointer<vtkProp> line_actor(const Lines& l, const std::optional<Plane>& clip) {
@@ -246,12 +270,13 @@ void SceneRenderer::set_scene(const Scene& scene) {
     next->colour_bar = *scene.colour_bar;
   }
   for (const auto& p : next->geometry) window_.renderer()->AddViewProp(p);
+  next->set = true;
   props_ = std::move(next);
   bounds_ = b;
 }
 
 Image SceneRenderer::render(const Camera& camera) {
-  if (props_->geometry.empty()) throw std::logic_error("SceneRenderer::render: no scene set");
+  if (!props_->set) throw std::logic_error("SceneRenderer::render: no scene set");
   window_.make_current();
   vtkRenderer* ren = window_.renderer();
   // Only the overlays are replaced: removing a prop releases its GPU buffers, and the

@@ -1,7 +1,12 @@
 #include "render/state_scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
+#include <unordered_map>
+
+#include "io/paraview_export.hpp"
 
 namespace rj::render {
 
@@ -92,7 +97,277 @@ Rgb side_colour(double side) {
   return side < 0 ? categorical(0) : side > 0 ? categorical(1) : Colormap::nan_colour();
 }
 
+// A field array of a model state, as doubles, with the expected number of components.
+std::vector<double> field_values(const vtk::PolyData& state, const std::string& name, int comps,
+                                 const std::string& why) {
+  const vtk::DataArray* a = state.find_field_array(name);
+  if (!a)
+    throw std::runtime_error("no field array '" + name + "' (" + why +
+                             "; is it a model state from rj::save_model?)");
+  if (a->components != comps || a->size() != a->tuples() * static_cast<size_t>(comps))
+    throw std::runtime_error("field array '" + name + "' has " + std::to_string(a->components) +
+                             " components, expected " + std::to_string(comps));
+  return as_doubles(*a);
+}
+
+void check_tuples(const std::vector<double>& values, int comps, size_t n, const std::string& name) {
+  if (values.size() != n * static_cast<size_t>(comps))
+    throw std::runtime_error("field array '" + name + "' has " +
+                             std::to_string(values.size() / comps) + " tuples, expected " +
+                             std::to_string(n));
+}
+
+// The particles of a state: centres and radii (empty when the file has none).
+struct StateParticles {
+  std::vector<Vec3> centres;
+  std::vector<double> radii;
+  std::optional<std::array<double, 6>> bounds() const {
+    if (centres.empty()) return std::nullopt;
+    std::array<double, 6> b{HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+    for (size_t i = 0; i < centres.size(); ++i)
+      for (int a = 0; a < 3; ++a) {
+        b[2 * a] = std::min(b[2 * a], centres[i][a] - radii[i]);
+        b[2 * a + 1] = std::max(b[2 * a + 1], centres[i][a] + radii[i]);
+      }
+    return b;
+  }
+};
+
+StateParticles particles_of(const vtk::PolyData& state) {
+  StateParticles p;
+  if (state.point_count() == 0 || !state.find_point_array("radius_m")) return p;
+  const vtk::DataArray& radius = point_array_sized(state, "radius_m");
+  if (radius.components != 1)
+    throw std::runtime_error("point array 'radius_m' must have one component");
+  p.radii = as_doubles(radius);
+  p.centres.resize(state.point_count());
+  for (size_t i = 0; i < p.centres.size(); ++i) {
+    p.centres[i] = {state.points[3 * i], state.points[3 * i + 1], state.points[3 * i + 2]};
+    if (!(p.radii[i] > 0.0) || !std::isfinite(p.radii[i]))
+      throw std::runtime_error("particle " + std::to_string(i) + " has radius_m " +
+                               std::to_string(p.radii[i]) + " (must be positive)");
+  }
+  return p;
+}
+
+std::pair<double, double> range_from_zero(const StateColouring& c, const std::vector<double>& v) {
+  if (c.range) {
+    if (!(c.range->second > c.range->first))
+      throw std::runtime_error("colour range must have min < max");
+    return *c.range;
+  }
+  double hi = 0.0;
+  for (double x : v)
+    if (std::isfinite(x)) hi = std::max(hi, x);
+  return {0.0, hi > 0.0 ? hi : 1.0};
+}
+
+// "damage": particles by the number of cracks naming their id.
+Scene damage_scene(const vtk::PolyData& state, const StateColouring& colouring) {
+  StateParticles p = particles_of(state);
+  if (p.centres.empty())
+    throw std::runtime_error("nothing to draw: no particles (points with radius_m)");
+  const std::vector<double> ids = scalar_values(point_array_sized(state, "id"));
+  const std::vector<double> cracks =
+      field_values(state, "crack_particle_ids", 2, "the particles of broken bonds");
+  std::unordered_map<int64_t, size_t> index;
+  index.reserve(ids.size());
+  for (size_t i = 0; i < ids.size(); ++i) index[static_cast<int64_t>(ids[i])] = i;
+  std::vector<double> count(ids.size(), 0.0);
+  for (double id : cracks)
+    if (auto it = index.find(static_cast<int64_t>(id)); it != index.end()) count[it->second] += 1;
+  Scene scene;
+  ColourBar bar;
+  bar.title = "broken bonds per particle";
+  std::tie(bar.min, bar.max) = range_from_zero(colouring, count);
+  Spheres spheres;
+  spheres.centres = std::move(p.centres);
+  spheres.radii = std::move(p.radii);
+  spheres.colours = map_values(count, bar.map, bar.min, bar.max);
+  scene.spheres.push_back(std::move(spheres));
+  scene.colour_bar = bar;
+  return scene;
+}
+
+// The joint surface of a model state, when it has one.
+std::optional<TriangleMesh> joint_surface_of(const vtk::PolyData& state) {
+  if (!state.find_field_array("joint_surface_triangles")) return std::nullopt;
+  const std::vector<double> v = field_values(state, "joint_surface_vertices_m", 3, "");
+  const std::vector<double> t = field_values(state, "joint_surface_triangles", 3, "");
+  TriangleMesh mesh;
+  mesh.vertices.resize(v.size() / 3);
+  for (size_t k = 0; k < mesh.vertices.size(); ++k)
+    mesh.vertices[k] = Eigen::Vector3d(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
+  mesh.triangles.resize(t.size() / 3);
+  for (size_t k = 0; k < mesh.triangles.size(); ++k)
+    for (int c = 0; c < 3; ++c) {
+      const double id = t[3 * k + c];
+      if (!(id >= 0) || id >= static_cast<double>(mesh.vertices.size()))
+        throw std::runtime_error("joint surface triangle " + std::to_string(k) +
+                                 " names a missing vertex");
+      mesh.triangles[k][c] = static_cast<uint32_t>(id);
+    }
+  return mesh;
+}
+
+Mesh to_mesh(const TriangleMesh& t) {
+  Mesh m;
+  m.points.reserve(t.vertices.size());
+  for (const auto& v : t.vertices) m.points.push_back({v.x(), v.y(), v.z()});
+  for (const auto& tri : t.triangles) m.add_polygon({tri[0], tri[1], tri[2]});
+  return m;
+}
+
+std::vector<Crack> cracks_of(const vtk::PolyData& state) {
+  const std::string why = "where the cracks are";
+  const std::vector<double> pos = field_values(state, "crack_position_m", 3, why);
+  const size_t n = pos.size() / 3;
+  const std::vector<double> normal = field_values(state, "crack_normal", 3, why);
+  const std::vector<double> size = field_values(state, "crack_size_m", 1, why);
+  const std::vector<double> mode = field_values(state, "crack_mode", 1, why);
+  check_tuples(normal, 3, n, "crack_normal");
+  check_tuples(size, 1, n, "crack_size_m");
+  check_tuples(mode, 1, n, "crack_mode");
+  std::vector<double> on_joint(n, 0.0);
+  if (state.find_field_array("crack_on_joint")) {
+    on_joint = field_values(state, "crack_on_joint", 1, why);
+    check_tuples(on_joint, 1, n, "crack_on_joint");
+  }
+  std::vector<Crack> cracks(n);
+  for (size_t k = 0; k < n; ++k) {
+    Crack& c = cracks[k];
+    c.position = rj::Vec3(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2]);
+    c.normal = rj::Vec3(normal[3 * k], normal[3 * k + 1], normal[3 * k + 2]);
+    c.size = size[k];
+    c.mode = static_cast<CrackMode>(static_cast<uint8_t>(mode[k]));
+    c.on_joint = on_joint[k] != 0.0;
+  }
+  return cracks;
+}
+
+// "cracks": a disc per crack, coloured by mode.
+Scene cracks_scene(const vtk::PolyData& state) {
+  const StateParticles p = particles_of(state);
+  const std::vector<Crack> cracks = cracks_of(state);
+  Scene scene;
+  scene.frame = p.bounds();
+  Discs discs;
+  discs.segments = 16;
+  for (const Crack& c : cracks) {
+    if (!c.position.allFinite() || !(c.size > 0.0) || !std::isfinite(c.size)) continue;
+    const bool has_normal = c.normal.allFinite() && c.normal.norm() > 0.0;
+    discs.centres.push_back({c.position.x(), c.position.y(), c.position.z()});
+    discs.normals.push_back(has_normal ? Vec3{c.normal.x(), c.normal.y(), c.normal.z()}
+                                       : Vec3{0, 0, 1});
+    discs.radii.push_back(c.size);
+    discs.colours.push_back(crack_mode_colour(static_cast<int>(c.mode)));
+  }
+  if (!discs.centres.empty()) scene.discs.push_back(std::move(discs));
+  if (const auto surface = joint_surface_of(state)) {
+    Mesh m = to_mesh(*surface);
+    m.colours = {kPlain};
+    m.opacity = 0.3;
+    if (m.polygon_count() > 0) scene.meshes.push_back(std::move(m));
+  }
+  if (!scene.frame && !scene.has_geometry())
+    throw std::runtime_error("nothing to draw: no particles and no cracks");
+  scene.legend = {{"tension crack", crack_mode_colour(1)}, {"shear crack", crack_mode_colour(2)}};
+  return scene;
+}
+
+// "joint-state": a short cylinder per smooth joint, coloured by state.
+Scene joint_state_scene(const vtk::PolyData& state) {
+  const StateParticles p = particles_of(state);
+  if (p.centres.empty())
+    throw std::runtime_error("nothing to draw: no particles (points with radius_m)");
+  const std::string why = "the smooth joints";
+  const std::vector<double> ends = field_values(state, "smooth_joint_particles", 2, why);
+  const size_t n = ends.size() / 2;
+  const std::vector<double> normal = field_values(state, "smooth_joint_normal", 3, why);
+  const std::vector<double> st = field_values(state, "smooth_joint_state", 1, why);
+  check_tuples(normal, 3, n, "smooth_joint_normal");
+  check_tuples(st, 1, n, "smooth_joint_state");
+  Scene scene;
+  scene.frame = p.bounds();
+  Discs discs;
+  discs.segments = 16;
+  discs.thickness = kJointDiscThickness;
+  for (size_t k = 0; k < n; ++k) {
+    const double a = ends[2 * k], b = ends[2 * k + 1];
+    const double count = static_cast<double>(p.centres.size());
+    if (!(a >= 0 && a < count && b >= 0 && b < count))
+      throw std::runtime_error("smooth joint " + std::to_string(k) +
+                               " joins particles that do not exist");
+    const size_t i = static_cast<size_t>(a), j = static_cast<size_t>(b);
+    const Vec3 &xi = p.centres[i], &xj = p.centres[j];
+    const double ri = p.radii[i], rj = p.radii[j];
+    Vec3 d{xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+    const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    // The contact point: halfway across the gap (or overlap) between the two surfaces.
+    const double at = len > 0.0 ? (ri + 0.5 * (len - ri - rj)) / len : 0.5;
+    discs.centres.push_back({xi[0] + at * d[0], xi[1] + at * d[1], xi[2] + at * d[2]});
+    Vec3 nrm{normal[3 * k], normal[3 * k + 1], normal[3 * k + 2]};
+    if (!(std::abs(nrm[0]) + std::abs(nrm[1]) + std::abs(nrm[2]) > 0.0) ||
+        !std::isfinite(nrm[0] + nrm[1] + nrm[2]))
+      nrm = {0, 0, 1};
+    discs.normals.push_back(nrm);
+    discs.radii.push_back(kJointDiscRadius * std::min(ri, rj));
+    discs.colours.push_back(joint_state_colour(static_cast<int>(st[k])));
+  }
+  if (!discs.centres.empty()) scene.discs.push_back(std::move(discs));
+  for (int s : {3, 1, 2, 0})
+    scene.legend.push_back({joint_state_name(static_cast<JointState>(s)), joint_state_colour(s)});
+  return scene;
+}
+
+// "joint-damage": the joint surface by cracks per m2.
+Scene joint_damage_scene(const vtk::PolyData& state, const StateColouring& colouring) {
+  const StateParticles p = particles_of(state);
+  const std::optional<TriangleMesh> surface = joint_surface_of(state);
+  if (!surface || surface->triangle_count() == 0)
+    throw std::runtime_error("no joint surface (field arrays joint_surface_vertices_m and "
+                             "joint_surface_triangles)");
+  const std::vector<Crack> cracks = cracks_of(state);
+  const double band = colouring.damage_band_m > 0.0 ? colouring.damage_band_m
+                                                    : paraview::default_damage_band(p.radii);
+  const std::vector<double> damage =
+      paraview::damage_per_m2(*surface, paraview::crack_counts(*surface, cracks, band));
+  Scene scene;
+  scene.frame = p.bounds();
+  ColourBar bar;
+  bar.title = "asperity damage, cracks per m2";
+  std::tie(bar.min, bar.max) = range_from_zero(colouring, damage);
+  Mesh mesh = to_mesh(*surface);
+  mesh.colours = map_values(damage, bar.map, bar.min, bar.max);
+  scene.meshes.push_back(std::move(mesh));
+  scene.colour_bar = bar;
+  return scene;
+}
+
 } // namespace
+
+bool is_model_colouring(const std::string& by) {
+  return by == "displacement" || by == "damage" || by == "cracks" || by == "joint-state" ||
+         by == "joint-damage";
+}
+
+Rgb crack_mode_colour(int mode) {
+  return mode == 1 ? categorical(3) : mode == 2 ? categorical(0) : Colormap::nan_colour();
+}
+
+Rgb joint_state_colour(int state) {
+  switch (state) {
+  case 0:
+    return categorical(7); // open: grey
+  case 1:
+    return categorical(2); // sticking: green
+  case 2:
+    return categorical(1); // sliding: orange
+  case 3:
+    return categorical(4); // bonded: purple
+  }
+  return Colormap::nan_colour();
+}
 
 std::vector<double> scalar_values(const vtk::DataArray& array) {
   std::vector<double> all = as_doubles(array);
@@ -108,6 +383,19 @@ std::vector<double> scalar_values(const vtk::DataArray& array) {
 }
 
 Scene state_scene(const vtk::PolyData& state, const StateColouring& colouring) {
+  if (colouring.by == "displacement") {
+    StateColouring c = colouring;
+    c.by = "displacement_m";
+    return state_scene(state, c);
+  }
+  auto scaled = [](Scene scene) {
+    scene.scale_bar = true;
+    return scene;
+  };
+  if (colouring.by == "damage") return scaled(damage_scene(state, colouring));
+  if (colouring.by == "cracks") return scaled(cracks_scene(state));
+  if (colouring.by == "joint-state") return scaled(joint_state_scene(state));
+  if (colouring.by == "joint-damage") return scaled(joint_damage_scene(state, colouring));
   const size_t n = state.point_count();
   const bool has_particles = n > 0 && state.find_point_array("radius_m") != nullptr;
   const bool has_polygons = state.polys.size() > 0;

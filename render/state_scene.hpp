@@ -18,10 +18,39 @@ struct StateColouring {
   // shown through the sequential map with a colour bar titled by the name. Particles take a
   // point array; polygons and lines take a cell array of that name, or else the mean of the
   // point array over their points. Vector arrays are shown by magnitude.
+  //
+  // For model states (rj::save_model's field arrays), also:
+  //   "displacement"  particles by |displacement_m|
+  //   "damage"        particles by broken-bond count: the cracks whose crack_particle_ids
+  //                   name the particle's id (range from 0)
+  //   "cracks"        cracks only, as discs of radius crack_size_m across crack_normal,
+  //                   coloured by crack_mode (legend); the joint surface, if any, translucent
+  //   "joint-state"   smooth joints only, as short cylinders across smooth_joint_normal at the
+  //                   contact point between the two centres, coloured by smooth_joint_state
+  //                   (legend: bonded, sticking, sliding, open)
+  //   "joint-damage"  the joint surface only, each triangle by its cracks per m2
+  //                   (paraview::crack_counts; range from 0)
+  // Those that hide the particles keep their extent as the scene's frame.
   std::string by = "side";
   // Value range for the colour map; the finite range of the values drawn when absent.
   std::optional<std::pair<double, double>> range;
+  // "joint-damage": how far from the surface a crack counts (m); <= 0: the default band
+  // (paraview::default_damage_band of the radii).
+  double damage_band_m = 0.0;
 };
+
+// The colourings above that are keywords, not array names.
+bool is_model_colouring(const std::string& by);
+
+// Categorical colours of crack modes (1 tension, 2 shear) and smooth-joint states
+// (0 open, 1 sticking, 2 sliding, 3 bonded), as drawn and shown in the legends.
+Rgb crack_mode_colour(int mode);
+Rgb joint_state_colour(int state);
+
+// The disc and cylinder sizes used for "joint-state": radius kJointDiscRadius x the smaller
+// particle radius, height kJointDiscThickness x that radius.
+constexpr double kJointDiscRadius = 0.8;
+constexpr double kJointDiscThickness = 0.4;
 
 // One value per tuple: the array itself for one component, the Euclidean norm for more.
 std::vector<double> scalar_values(const vtk::DataArray& array);

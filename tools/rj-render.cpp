@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "common/cli.hpp"
+#include "io/model_state.hpp"
+#include "io/paraview_export.hpp"
 #include "io/vtk_xml.hpp"
 #include "render/camera.hpp"
 #include "render/image.hpp"
@@ -81,7 +83,7 @@ rj::render::Image draw(rj::render::SceneRenderer& renderer, rj::render::Scene sc
       rj::render::right_strip_reserve(scene));
   if (settings.view == rj::render::View::section) {
     scene = rj::render::section(scene, rj::render::section_plane(bounds));
-    if (scene.spheres.empty() && scene.discs.empty() && scene.meshes.empty() && scene.lines.empty())
+    if (!scene.has_geometry() && !scene.frame)
       throw std::runtime_error("the section plane through the middle of the box cuts no particle");
   }
   return renderer.render(scene, camera);
@@ -100,10 +102,34 @@ fs::path find_collection(const fs::path& input) {
   return found[0];
 }
 
-int render_sequence(const fs::path& input, const fs::path& out_dir, Settings settings) {
+// ParaView companions of one state (see io/paraview_export.hpp) in dir, named after the state.
+fs::path export_state(const fs::path& state, const fs::path& dir, const Settings& settings) {
+  const rj::Model model = rj::load_model(state);
+  const fs::path stem = dir / state.stem();
+  rj::paraview::write_companions(stem, model, settings.colouring.damage_band_m);
+  return stem;
+}
+
+void export_sequence(const fs::path& pvd, const std::vector<rj::vtk::CollectionEntry>& entries,
+                     const fs::path& dir, const Settings& settings) {
+  std::vector<rj::paraview::CompanionFrame> frames;
+  for (const auto& e : entries)
+    frames.push_back({e.time, export_state(pvd.parent_path() / e.file, dir, settings)});
+  rj::paraview::write_companion_collections(dir / pvd.stem(), frames);
+  rj::cli::info(kTool, "ParaView companions of " + std::to_string(frames.size()) +
+                           " frames written to " + dir.string());
+}
+
+int render_sequence(const fs::path& input, const fs::path& out_dir, Settings settings,
+                    const fs::path& export_dir) {
   const fs::path pvd = find_collection(input);
   const std::vector<rj::vtk::CollectionEntry> entries = rj::vtk::read_pvd(pvd);
   if (entries.empty()) throw std::runtime_error(pvd.string() + ": the collection has no frames");
+  if (!export_dir.empty()) {
+    fs::create_directories(export_dir);
+    export_sequence(pvd, entries, export_dir, settings);
+    if (out_dir.empty()) return 0;
+  }
   if (fs::exists(out_dir) && !fs::is_directory(out_dir))
     throw std::runtime_error("-o " + out_dir.string() +
                              ": for a sequence this must be a directory");
@@ -145,16 +171,26 @@ int body(int argc, char** argv) {
                         "state file (VTK XML PolyData: particles as points with radius_m, and/or "
                         "polygons such as a joint surface), or a run's .pvd collection or run "
                         "directory for a PNG sequence")(
-      "output,o", po::value<std::string>()->required(),
-      "PNG image to write; for a sequence, the directory for one PNG per frame")(
-      "view", po::value<std::string>()->default_value("iso"), "iso, top, front or section")(
+      "output,o", po::value<std::string>(),
+      "PNG image to write; for a sequence, the directory for one PNG per frame (required "
+      "unless --export-paraview is given)")("view", po::value<std::string>()->default_value("iso"),
+                                            "iso, top, front or section")(
       "color", po::value<std::string>()->default_value("side"),
       "'side' (point array side: below/above the joint; by default when the file has it), "
       "'none' (plain; the default otherwise), or the name of a "
       "numeric point array (for polygons: cell array, else the point array's mean); vector "
-      "arrays by magnitude")("range", po::value<std::string>(),
-                             "MIN,MAX of the colour map, in the array's units "
-                             "(default: the array's range over all frames)")(
+      "arrays by magnitude. For model states also 'displacement' (|displacement_m|), 'damage' "
+      "(broken bonds per particle), 'cracks' (crack discs by mode), 'joint-state' (smooth "
+      "joints by state) and 'joint-damage' (the joint surface by cracks per m2)")(
+      "damage-band", po::value<double>()->default_value(0.0),
+      "joint-damage: cracks within this distance of the joint surface count, m (0: four mean "
+      "particle radii)")(
+      "export-paraview", po::value<std::string>(),
+      "also write the state's ParaView companions (bonds, joints, cracks, walls, surface "
+      ".vtp; for a run one .pvd per part) into this directory")(
+      "range", po::value<std::string>(),
+      "MIN,MAX of the colour map, in the array's units "
+      "(default: the array's range over all frames)")(
       "width", po::value<int>()->default_value(1600), "image width, pixels")(
       "height", po::value<int>()->default_value(1000),
       "image height, pixels")("background", po::value<std::string>()->default_value("black"),
@@ -167,7 +203,8 @@ int body(int argc, char** argv) {
   po::variables_map vm;
   if (!rj::cli::parse(argc, argv, kTool,
                       "rj-render STATE.vtp -o IMAGE.png | RUN.pvd|RUN_DIR -o PNG_DIR "
-                      "[--view iso|top|front|section] [--color side|ARRAY] "
+                      "[--view iso|top|front|section] "
+                      "[--color side|displacement|damage|cracks|joint-state|joint-damage|ARRAY] "
                       "[--width 1600 --height 1000]",
                       options, &positional, vm))
     return 0;
@@ -186,8 +223,21 @@ int body(int argc, char** argv) {
   if (vm.count("range")) settings.colouring.range = parse_range(vm["range"].as<std::string>());
   settings.background = parse_colour(vm["background"].as<std::string>());
   settings.scale_bar = !vm.count("no-scale-bar");
-  const fs::path output = vm["output"].as<std::string>();
-  if (output.empty()) throw std::invalid_argument("--output: empty file name");
+  settings.colouring.damage_band_m = vm["damage-band"].as<double>();
+  if (!(settings.colouring.damage_band_m >= 0.0) ||
+      !std::isfinite(settings.colouring.damage_band_m))
+    throw std::invalid_argument("--damage-band: must be a distance >= 0 (m)");
+  const fs::path export_dir =
+      vm.count("export-paraview") ? fs::path(vm["export-paraview"].as<std::string>()) : fs::path();
+  if (vm.count("export-paraview") && export_dir.empty())
+    throw std::invalid_argument("--export-paraview: empty directory name");
+  if (!vm.count("output") && export_dir.empty()) throw po::required_option("output");
+  const fs::path output = vm.count("output") ? fs::path(vm["output"].as<std::string>()) : "";
+  if (vm.count("output") && output.empty())
+    throw std::invalid_argument("--output: empty file name");
+  if (!export_dir.empty() && fs::exists(export_dir) && !fs::is_directory(export_dir))
+    throw std::runtime_error("--export-paraview " + export_dir.string() +
+                             " exists and is not a directory");
   // Fail before the read and the render, not after them.
   const fs::path output_dir = output.parent_path();
   if (!output_dir.empty() && fs::exists(output_dir) && !fs::is_directory(output_dir))
@@ -206,7 +256,13 @@ int body(int argc, char** argv) {
 
   const fs::path input = vm["state"].as<std::string>();
   if (fs::is_directory(input) || input.extension() == ".pvd")
-    return render_sequence(input, output, settings);
+    return render_sequence(input, output, settings, export_dir);
+  if (!export_dir.empty()) {
+    fs::create_directories(export_dir);
+    const fs::path stem = export_state(input, export_dir, settings);
+    rj::cli::info(kTool, "ParaView companions written as " + stem.string() + ".*.vtp");
+    if (output.empty()) return 0;
+  }
   if (fs::is_directory(output))
     throw std::runtime_error("-o " + output.string() + " is a directory; give the PNG file name");
   if (!output_dir.empty() && !fs::is_directory(output_dir))
