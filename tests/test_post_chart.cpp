@@ -1,0 +1,180 @@
+// Charts drawn off-screen: a known line in a known colour lands on the expected pixels, markers
+// sit where their data are, the envelope figure shows the measured points and the fitted line.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+#include <stdexcept>
+
+#include "post/report.hpp"
+#include "render/chart.hpp"
+#include "render/colormap.hpp"
+#include "render/post_figures.hpp"
+
+using namespace rj::render;
+
+namespace {
+
+bool near_colour(Rgb a, Rgb b, int tol = 40) {
+  return std::abs(a.r - b.r) <= tol && std::abs(a.g - b.g) <= tol && std::abs(a.b - b.b) <= tol;
+}
+
+// Whether a pixel of colour c lies within r pixels of (x, y).
+bool colour_near(const Image& im, double x, double y, Rgb c, int r = 3) {
+  for (int dy = -r; dy <= r; ++dy)
+    for (int dx = -r; dx <= r; ++dx) {
+      const int px = static_cast<int>(std::lround(x)) + dx,
+                py = static_cast<int>(std::lround(y)) + dy;
+      if (px >= 0 && py >= 0 && px < im.width && py < im.height && near_colour(im.at(px, py), c))
+        return true;
+    }
+  return false;
+}
+
+ChartSpec diagonal() {
+  ChartSpec spec;
+  spec.title = "diagonal";
+  spec.x_title = "x (m)";
+  spec.y_title = "y (m)";
+  spec.width = 500;
+  spec.height = 400;
+  spec.x_range = std::make_pair(0.0, 10.0);
+  spec.y_range = std::make_pair(0.0, 10.0);
+  spec.series.push_back({"red line", {0, 10}, {0, 10}, {255, 0, 0}, ChartStyle::line, 3, 10});
+  spec.series.push_back({"blue point", {3}, {7}, {0, 0, 255}, ChartStyle::points, 2, 14});
+  spec.legend = false;
+  return spec;
+}
+
+} // namespace
+
+TEST(PostChart, LineAndMarkerWhereTheDataAre) {
+  const ChartImage c = render_chart(diagonal());
+  const Image& im = c.image;
+  if (const char* keep = std::getenv("RJ_KEEP_CHART")) write_png(keep, im);
+  ASSERT_EQ(im.width, 500);
+  ASSERT_EQ(im.height, 400);
+  // The plot area is inside the image, leaving room for the axes' labels.
+  EXPECT_GT(c.plot_left, 20);
+  EXPECT_LT(c.plot_right, 500);
+  EXPECT_GT(c.plot_top, 5);
+  EXPECT_LT(c.plot_bottom, 390);
+  EXPECT_GT(c.plot_right - c.plot_left, 300);
+  EXPECT_GT(c.plot_bottom - c.plot_top, 250);
+  EXPECT_DOUBLE_EQ(c.x_min, 0);
+  EXPECT_DOUBLE_EQ(c.x_max, 10);
+
+  // Along the diagonal: red at 10%, 50%, 90% of the way.
+  for (double t : {1.0, 5.0, 9.0}) {
+    const auto [x, y] = c.to_pixel(t, t);
+    EXPECT_TRUE(colour_near(im, x, y, {255, 0, 0})) << "no red near (" << x << ", " << y << ")";
+  }
+  // Every red pixel lies on the diagonal, and there are as many as a 3 px line needs.
+  int red = 0, off = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x)
+      if (near_colour(im.at(x, y), {255, 0, 0}, 60)) {
+        ++red;
+        const double u = (x - c.plot_left) / double(c.plot_right - c.plot_left);
+        const double v = (c.plot_bottom - y) / double(c.plot_bottom - c.plot_top);
+        // Distance from the line v = u, in pixels (roughly; the plot is nearly square).
+        if (std::abs(u - v) * (c.plot_bottom - c.plot_top) / std::sqrt(2.0) > 4) ++off;
+      }
+  EXPECT_GT(red, 400);
+  EXPECT_EQ(off, 0);
+  // Off the line (upper left, lower right of the plot): background.
+  for (auto [px, py] : {c.to_pixel(2, 8), c.to_pixel(8, 2)})
+    EXPECT_FALSE(colour_near(im, px, py, {255, 0, 0}, 5));
+  // The marker.
+  const auto [bx, by] = c.to_pixel(3, 7);
+  EXPECT_TRUE(colour_near(im, bx, by, {0, 0, 255}, 2));
+  EXPECT_FALSE(colour_near(im, c.to_pixel(7, 3).first, c.to_pixel(7, 3).second, {0, 0, 255}, 8));
+
+  // Not blank: mostly white, with dark axes and text.
+  int white = 0, dark = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const Rgb p = im.at(x, y);
+      white += p == Rgb{255, 255, 255};
+      dark += p.r < 80 && p.g < 80 && p.b < 80;
+    }
+  EXPECT_GT(white, im.width * im.height / 2);
+  EXPECT_GT(dark, 300);
+  // The x axis is a dark line along the bottom of the plot area.
+  EXPECT_TRUE(colour_near(im, (c.plot_left + c.plot_right) / 2.0, c.plot_bottom, {0, 0, 0}, 2));
+}
+
+TEST(PostChart, LegendDrawsTheLabelColour) {
+  ChartSpec spec = diagonal();
+  spec.legend = true;
+  spec.legend_corner = ChartSpec::Corner::top_left;
+  const ChartImage c = render_chart(spec);
+  // The legend's red swatch is in the upper-left quarter of the plot area, away from the
+  // diagonal's red (which is in the lower left and the upper right).
+  bool found = false;
+  const int x_end = c.plot_left + (c.plot_right - c.plot_left) / 3;
+  const int y_end = c.plot_top + (c.plot_bottom - c.plot_top) / 4;
+  for (int y = c.plot_top; y < y_end && !found; ++y)
+    for (int x = c.plot_left + 1; x < x_end && !found; ++x) {
+      const double u = (x - c.plot_left) / double(c.plot_right - c.plot_left);
+      const double v = (c.plot_bottom - y) / double(c.plot_bottom - c.plot_top);
+      found = v - u > 0.3 && near_colour(c.image.at(x, y), {255, 0, 0});
+    }
+  EXPECT_TRUE(found);
+}
+
+TEST(PostChart, BadSpecsAreRefused) {
+  ChartSpec spec = diagonal();
+  spec.series[0].y.push_back(3);
+  EXPECT_THROW(render_chart(spec), std::invalid_argument);
+  spec = diagonal();
+  spec.series[1].y[0] = NAN;
+  EXPECT_THROW(render_chart(spec), std::invalid_argument);
+  spec = diagonal();
+  spec.series.clear();
+  EXPECT_THROW(render_chart(spec), std::invalid_argument);
+  spec = diagonal();
+  spec.x_range = std::make_pair(1.0, 1.0);
+  EXPECT_THROW(render_chart(spec), std::invalid_argument);
+}
+
+TEST(PostChart, EnvelopeShowsPointsAndFits) {
+  // Peaks on τ = σn tan 40°: Patton's line passes through every measured point.
+  std::vector<rj::post::Run> runs(3);
+  const double sn[] = {1e6, 5e6, 10e6};
+  const double t40 = std::tan(40 * std::numbers::pi / 180);
+  for (int i = 0; i < 3; ++i) {
+    runs[i].name = std::to_string(i);
+    runs[i].summary.normal_stress_pa = sn[i];
+    runs[i].summary.peak_shear_stress_pa = sn[i] * t40;
+    runs[i].curve = {{0, 0, 0, 0, sn[i]}, {1, 1e-3, 1e-5, sn[i] * t40, sn[i]}};
+  }
+  const rj::post::Analysis a = rj::post::analyse(runs, {});
+  PostFigureOptions o;
+  o.chart_width = 800;
+  o.chart_height = 600;
+  const ChartSpec spec = envelope_chart(a, o);
+  const ChartImage c = render_chart(spec);
+  for (int i = 0; i < 3; ++i) {
+    const auto [x, y] = c.to_pixel(sn[i] / 1e6, sn[i] * t40 / 1e6);
+    EXPECT_TRUE(colour_near(c.image, x, y, {0, 0, 0}, 1)) << "measured point " << i;
+  }
+  // The Patton line (colour 1) between the points, at 7.5 MPa.
+  const auto [x, y] = c.to_pixel(7.5, 7.5 * t40);
+  EXPECT_TRUE(colour_near(c.image, x, y, categorical(1), 3));
+  // The axes start at zero and reach past the largest normal stress.
+  EXPECT_DOUBLE_EQ(c.x_min, 0);
+  EXPECT_GT(c.x_max, 10);
+  EXPECT_GT(c.y_max, 10 * t40);
+
+  // Curves: one line per run in the run's colour, labelled by normal stress.
+  const ChartSpec curves = shear_curves_chart(a, o);
+  ASSERT_EQ(curves.series.size(), 3u);
+  EXPECT_EQ(curves.series[1].label, "5 MPa");
+  EXPECT_EQ(curves.series[2].colour, categorical(2));
+  EXPECT_DOUBLE_EQ(curves.series[2].x[1], 1.0); // mm
+  EXPECT_DOUBLE_EQ(curves.series[2].y[1], 10 * t40);
+  const ChartSpec dil = dilation_curves_chart(a, o);
+  EXPECT_DOUBLE_EQ(dil.series[0].y[1], 1e-2); // mm
+}

@@ -1,0 +1,239 @@
+// rj-post end to end on synthetic rj-shear outputs: the report's JSON, CSV and HTML carry the
+// fitted values, the HTML's images exist and are drawn; bad input gives one error line, a
+// non-zero exit and no report.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <numbers>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "post/envelope_fit.hpp"
+#include "render/image.hpp"
+#include "test_post_fixtures.hpp"
+
+using namespace post_test;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+constexpr double kJcs = 142.5e6;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+// data-key → data-value of the report's value spans.
+std::map<std::string, double> html_values(const std::string& html) {
+  std::map<std::string, double> v;
+  const std::regex re("data-key=\"([^\"]+)\" data-value=\"([^\"]*)\"");
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), re); it != std::sregex_iterator();
+       ++it)
+    v[(*it)[1]] = std::stod((*it)[2]);
+  return v;
+}
+
+std::vector<std::string> html_images(const std::string& html) {
+  std::vector<std::string> srcs;
+  const std::regex re("<img src=\"([^\"]+)\"");
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), re); it != std::sregex_iterator();
+       ++it)
+    srcs.push_back((*it)[1]);
+  return srcs;
+}
+
+int distinct_colours(const rj::render::Image& im) {
+  std::set<int> c;
+  for (size_t i = 0; i + 2 < im.rgb.size(); i += 3)
+    c.insert(im.rgb[i] << 16 | im.rgb[i + 1] << 8 | im.rgb[i + 2]);
+  return static_cast<int>(c.size());
+}
+
+class PostTool : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir = fresh_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+  }
+  void TearDown() override { fs::remove_all(dir); }
+
+  // A series at 1, 3, 10 MPa on Barton's curve with JRC 10, JCS 142.5 MPa, φb 30°; the 3 MPa
+  // run has a final state.
+  void barton_series() {
+    auto specs = specs_for({1e6, 3e6, 10e6}, [](double sn) {
+      return rj::post::barton_shear_stress(sn, 10, kJcs, 30 * kDeg);
+    });
+    specs[1].final_state = true;
+    specs[2].tension = 40;
+    write_series(dir / "series", specs);
+  }
+  fs::path dir;
+};
+
+} // namespace
+
+TEST_F(PostTool, ReportCarriesFitsAndImages) {
+  barton_series();
+  // Z2 giving JRC 12 by Tse & Cruden.
+  const double z2 = std::pow(10.0, (12 - 32.2) / 32.47);
+  std::ofstream(dir / "surface.json") << "{\"z2_x\": " << std::setprecision(17) << z2
+                                      << ", \"z2_y\": 0.1, \"sampling_interval_m\": 0.0005}\n";
+  const fs::path out = dir / "report";
+  const ToolRun r =
+      run_post((dir / "series").string() + " --jcs 142.5MPa --basic-friction 30deg" +
+                   " --surface " + (dir / "surface.json").string() + " -o " + out.string(),
+               dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+
+  // summary.json
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_NEAR(j["fits"]["barton"]["jrc"].get<double>(), 10.0, 0.1);
+  EXPECT_NEAR(j["fits"]["barton"]["jcs_pa"].get<double>(), kJcs, 1e-3);
+  EXPECT_LT(j["fits"]["barton"]["rms_pa"].get<double>(), 1.0);
+  EXPECT_NEAR(j["fits"]["patton"]["basic_friction_deg"].get<double>(), 30.0, 1e-9);
+  const double total = j["fits"]["patton"]["total_angle_deg"].get<double>();
+  EXPECT_NEAR(j["fits"]["patton"]["asperity_angle_deg"].get<double>(), total - 30, 1e-9);
+  EXPECT_GT(total, 40); // JRC 10 at these stresses is steeper than 40°
+  EXPECT_EQ(j["fits"]["mohr_coulomb"]["residuals_pa"].size(), 3u);
+  EXPECT_NEAR(j["surface"]["jrc_from_z2"].get<double>(), 12.0, 1e-9);
+  EXPECT_NEAR(j["surface"]["sampling_interval_m"].get<double>(), 0.0005, 1e-15);
+  ASSERT_EQ(j["barton_from_z2"]["shear_stress_pa"].size(), 3u);
+  EXPECT_NEAR(j["barton_from_z2"]["shear_stress_pa"][2].get<double>(),
+              rj::post::barton_shear_stress(10e6, 12, kJcs, 30 * kDeg), 1e-3);
+  ASSERT_EQ(j["runs"].size(), 3u);
+  EXPECT_EQ(j["runs"][2]["cracks"]["tension"].get<int>(), 40);
+  EXPECT_EQ(j["runs"][0]["name"].get<std::string>(), "series/sn_1MPa");
+  EXPECT_TRUE(j["runs"][0]["final_state"].is_null());
+  EXPECT_FALSE(j["runs"][1]["final_state"].is_null());
+
+  // report.html: every image exists, is a PNG and is drawn; the values match the JSON.
+  const std::string html = slurp(out / "report.html");
+  const std::vector<std::string> images = html_images(html);
+  const std::set<std::string> set(images.begin(), images.end());
+  EXPECT_EQ(set.size(), 4u);
+  for (const char* f : {"envelope.png", "shear_curves.png", "dilation_curves.png"})
+    EXPECT_TRUE(set.count(f)) << f;
+  bool damage = false;
+  for (const std::string& src : images) {
+    EXPECT_EQ(src.find('/'), std::string::npos) << "relative, beside the page: " << src;
+    const rj::render::Image im = rj::render::read_png(out / src);
+    EXPECT_GT(distinct_colours(im), 8) << src;
+    damage = damage || src.rfind("damage_", 0) == 0;
+  }
+  EXPECT_TRUE(damage);
+  EXPECT_NE(html.find("coloured by"), std::string::npos);
+  const auto v = html_values(html);
+  ASSERT_TRUE(v.count("barton.jrc"));
+  EXPECT_NEAR(v.at("barton.jrc"), 10.0, 0.1);
+  EXPECT_NEAR(v.at("mohr_coulomb.friction_angle_deg"),
+              j["fits"]["mohr_coulomb"]["friction_angle_deg"].get<double>(), 1e-6);
+  EXPECT_NEAR(v.at("mohr_coulomb.cohesion_mpa") * 1e6,
+              j["fits"]["mohr_coulomb"]["cohesion_pa"].get<double>(), 1e-2);
+  EXPECT_NEAR(v.at("patton.asperity_angle_deg"), total - 30, 1e-6);
+  EXPECT_NEAR(v.at("barton_z2.jrc"), 12.0, 1e-6);
+  EXPECT_NEAR(v.at("surface.z2"), z2, 1e-9);
+  EXPECT_NEAR(v.at("runs.2.cracks_tension"), 40, 0);
+  EXPECT_NEAR(v.at("runs.1.normal_stress_mpa"), 3.0, 1e-9);
+
+  // summary.csv: a header and one row per run with Barton's fitted strength at its stress.
+  std::istringstream csv(slurp(out / "summary.csv"));
+  std::string header, row;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("run,normal_stress_pa,", 0), 0u);
+  int rows = 0;
+  while (std::getline(csv, row)) {
+    std::vector<std::string> f;
+    std::stringstream ss(row);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    ASSERT_EQ(f.size(), 16u) << row;
+    const double sn = std::stod(f[1]), peak = std::stod(f[3]), barton = std::stod(f[13]);
+    EXPECT_NEAR(barton, peak, 1e-6 * peak) << row;
+    EXPECT_NEAR(std::stod(f[14]), rj::post::barton_shear_stress(sn, 12, kJcs, 30 * kDeg),
+                1e-6 * peak);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 3);
+  EXPECT_NE(slurp(out / "fits.csv").find("\nbarton,"), std::string::npos);
+  // No temporaries left beside the outputs.
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_NE(e.path().filename().string()[0], '.') << e.path();
+}
+
+TEST_F(PostTool, WithoutJcsBartonIsSkippedWithANote) {
+  write_run(dir / "a", RunSpec{});
+  RunSpec b;
+  b.normal_stress_pa = 4e6;
+  b.peak_shear_stress_pa = 3e6;
+  write_run(dir / "b", b);
+  const ToolRun r = run_post(
+      (dir / "a").string() + " " + (dir / "b").string() + " -o " + (dir / "out").string(), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("note: Barton fit skipped: no --jcs"), std::string::npos) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir / "out" / "summary.json"));
+  EXPECT_TRUE(j["fits"]["barton"].is_null());
+  EXPECT_TRUE(j["fits"]["patton"]["asperity_angle_deg"].is_null());
+  // Two points: the Mohr-Coulomb line passes through both.
+  EXPECT_NEAR(j["fits"]["mohr_coulomb"]["rms_pa"].get<double>(), 0, 1e-3);
+  EXPECT_NEAR(std::tan(j["fits"]["mohr_coulomb"]["friction_angle_deg"].get<double>() * kDeg),
+              (3e6 - 0.8e6) / 3e6, 1e-12);
+  const std::string html = slurp(dir / "out" / "report.html");
+  EXPECT_NE(html.find("skipped: needs --jcs"), std::string::npos);
+  EXPECT_EQ(html_images(html).size(), 3u);
+}
+
+TEST_F(PostTool, BadInputGivesOneLineAndNoReport) {
+  barton_series();
+  write_run(dir / "lone", RunSpec{});
+  const fs::path out = dir / "out";
+  struct Case {
+    std::string args, message;
+  };
+  // Broken copies of the series, one fault each.
+  fs::copy(dir / "series", dir / "nan", fs::copy_options::recursive);
+  {
+    std::ofstream(dir / "nan" / "sn_3MPa" / "curve.csv", std::ios::app)
+        << "1,2,3,4,NaN,6,7,8,9,10,11,12\n";
+  }
+  fs::copy(dir / "series", dir / "short", fs::copy_options::recursive);
+  { std::ofstream(dir / "short" / "sn_1MPa" / "curve.csv", std::ios::app) << "1,2,3\n"; }
+  const std::vector<Case> cases = {
+      {(dir / "missing").string(), "missing: no such directory"},
+      {(dir / "nan").string(), "curve.csv:62: normal_stress_pa is NaN (not finite)"},
+      {(dir / "short").string(), "curve.csv:62: 3 fields, expected 12"},
+      {(dir / "lone").string(), "the envelope needs at least 2 runs"},
+      {(dir / "series").string() + " --jcs 142.5mm", "--jcs"},
+      {(dir / "series").string() + " --basic-friction 95deg", "--basic-friction: must lie in"},
+      {(dir / "series").string() + " --surface " + (dir / "none.json").string(),
+       "none.json: no such file"},
+      {"", "no run or series directory given"},
+  };
+  for (const Case& c : cases) {
+    const ToolRun r = run_post(c.args + " -o " + out.string(), dir);
+    EXPECT_NE(r.code, 0) << c.args;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("rj-post: error: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+}
+
+TEST_F(PostTool, HelpNamesEveryOptionWithItsUnit) {
+  const std::string cmd = std::string(RJ_BIN_DIR) + "/rj-post --help > " + (dir / "h").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string help = slurp(dir / "h");
+  for (const char* s : {"--jcs", "MPa", "--basic-friction", "deg", "--surface", "--output",
+                        "series.csv", "--width", "pixels"})
+    EXPECT_NE(help.find(s), std::string::npos) << s;
+}
