@@ -189,10 +189,16 @@ Image damage_map(const fs::path& state_file, const PostFigureOptions& o, std::st
                  const std::function<void(const std::string&)>& warn) {
   const vtk::PolyData state = vtk::read_vtp(state_file);
   std::string errors;
-  for (const std::string& by : o.damage_colourings) {
+  for (const auto& [by, view] : o.damage_colourings) {
     Scene scene;
     try {
       scene = state_scene(state, {by, std::nullopt});
+      if (view == View::section) {
+        const auto box = scene.bounds();
+        scene = section(scene, section_plane(box));
+        scene.frame = box;
+        if (!scene.has_geometry()) throw std::runtime_error("the section cuts nothing");
+      }
     } catch (const std::exception& e) {
       if (!errors.empty()) errors += "; ";
       errors += by;
@@ -204,11 +210,10 @@ Image damage_map(const fs::path& state_file, const PostFigureOptions& o, std::st
       warn(state_file.string() + ": damage map coloured by '" + by + "' (" + errors + ")");
     scene.background = {255, 255, 255};
     scene.scale_bar = true;
-    const auto bounds = scene.bounds();
     const Camera camera =
-        camera_for(View::iso, bounds, static_cast<double>(o.map_width) / o.map_height, 0.05,
+        camera_for(view, scene.bounds(), static_cast<double>(o.map_width) / o.map_height, 0.05,
                    right_strip_reserve(scene));
-    used = by;
+    used = by + ", " + to_string(view) + " view";
     return render_scene(scene, camera, o.map_width, o.map_height);
   }
   throw std::runtime_error(state_file.string() + ": no colouring can draw it (" + errors + ")");

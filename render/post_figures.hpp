@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "post/report.hpp"
+#include "render/camera.hpp"
 #include "render/chart.hpp"
 #include "render/state_scene.hpp"
 
@@ -17,9 +18,16 @@ namespace rj::render {
 struct PostFigureOptions {
   int chart_width = 1000, chart_height = 650; // pixels
   int map_width = 900, map_height = 600;      // pixels
-  // Colourings tried in order for the damage map; the first the render library can draw from
-  // the file is used (the others' errors are reported through warn).
-  std::vector<std::string> damage_colourings = {"damage", "cracks", "joint-state", "side", "none"};
+  // Colourings (state_scene's, as rj-render --color) tried in order for the damage map, each
+  // with its view; the first the render library can draw from the file is used (the errors of
+  // those before it are reported through warn). A model state with a joint gives the joint
+  // surface by cracks per m2 seen from above; one without, particles by broken bonds in the
+  // section through the box.
+  std::vector<std::pair<std::string, View>> damage_colourings = {{"joint-damage", View::top},
+                                                                 {"damage", View::section},
+                                                                 {"cracks", View::iso},
+                                                                 {"side", View::front},
+                                                                 {"none", View::iso}};
 };
 
 // The chart specifications, in display units (mm, MPa), without drawing them.
@@ -32,8 +40,8 @@ ChartSpec envelope_chart(const post::Analysis& analysis, const PostFigureOptions
 std::vector<std::string> run_labels(const post::Analysis& analysis);
 
 // Draws the damage map of a final state file with the first colouring that works; returns the
-// image and sets used to the colouring's name. Throws std::runtime_error naming the file when
-// it cannot be read or none of the colourings can draw it.
+// image and sets used to the colouring's name and view ("joint-damage, top view"). Throws
+// std::runtime_error naming the file when it cannot be read or none of the colourings can draw it.
 Image damage_map(const std::filesystem::path& state, const PostFigureOptions& options,
                  std::string& used, const std::function<void(const std::string&)>& warn = {});
 

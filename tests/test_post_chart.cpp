@@ -7,12 +7,20 @@
 #include <numbers>
 #include <stdexcept>
 
+#include <filesystem>
+#include <memory>
+#include <unistd.h>
+
+#include "io/model_state.hpp"
+#include "joint/joint_surface.hpp"
 #include "post/report.hpp"
+#include "render/camera.hpp"
 #include "render/chart.hpp"
 #include "render/colormap.hpp"
 #include "render/post_figures.hpp"
 
 using namespace rj::render;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -177,4 +185,65 @@ TEST(PostChart, EnvelopeShowsPointsAndFits) {
   EXPECT_DOUBLE_EQ(curves.series[2].y[1], 10 * t40);
   const ChartSpec dil = dilation_curves_chart(a, o);
   EXPECT_DOUBLE_EQ(dil.series[0].y[1], 1e-2); // mm
+}
+
+namespace {
+
+// A 16 x 8 mm block of particles cut by a planar joint at z = 0 made of two halves (x < 0 and
+// x > 0, two triangles each); five cracks lie on the joint over the x < 0 half.
+rj::Model jointed_block() {
+  rj::Model m;
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 8; ++i) {
+        const uint32_t id = m.particles.add(
+            rj::Vec3(-7e-3 + 2e-3 * i, -3e-3 + 2e-3 * j, -3e-3 + 2e-3 * k), 1e-3, 2650);
+        (void)id;
+      }
+  rj::TriangleMesh mesh;
+  for (double x : {-8e-3, 0.0, 8e-3})
+    for (double y : {-4e-3, 4e-3}) mesh.vertices.emplace_back(x, y, 0.0);
+  // Vertices: 0 (-8,-4) 1 (-8,4) 2 (0,-4) 3 (0,4) 4 (8,-4) 5 (8,4); counter-clockwise from +z.
+  mesh.triangles = {{0, 2, 3}, {0, 3, 1}, {2, 4, 5}, {2, 5, 3}};
+  m.joint = std::make_shared<rj::JointSurface>(mesh);
+  for (int c = 0; c < 5; ++c) {
+    rj::Crack crack;
+    crack.position = rj::Vec3(-6e-3 + 1e-3 * c, -1e-3 + 0.5e-3 * c, 0.0);
+    crack.normal = rj::Vec3(0, 0, 1);
+    crack.size = 0.8e-3;
+    crack.mode = rj::CrackMode::tension;
+    crack.on_joint = true;
+    m.cracks.push_back(crack);
+  }
+  return m;
+}
+
+} // namespace
+
+TEST(PostChart, DamageMapShowsTheDamagedHalfOfTheJoint) {
+  const fs::path dir = fs::temp_directory_path() / ("rj_post_damage_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  rj::save_model(dir / "final.vtp", jointed_block());
+  PostFigureOptions o;
+  std::string used;
+  const Image im = damage_map(dir / "final.vtp", o, used);
+  if (const char* keep = std::getenv("RJ_KEEP_DAMAGE")) write_png(keep, im);
+  fs::remove_all(dir);
+  EXPECT_EQ(used, "joint-damage, top view");
+  ASSERT_EQ(im.width, o.map_width);
+  // Left of the colour bar: the damaged half in the map's top colour, the other in its bottom
+  // colour, the damaged one on the left (top view: x to the right).
+  const Colormap map = Colormap::sequential();
+  const int x_end = static_cast<int>(im.width * (1 - kColourBarReserve));
+  long hot = 0, cold = 0;
+  double hot_x = 0, cold_x = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < x_end; ++x) {
+      const Rgb p = im.at(x, y);
+      if (near_colour(p, map.at(1.0), 12)) ++hot, hot_x += x;
+      if (near_colour(p, map.at(0.0), 12)) ++cold, cold_x += x;
+    }
+  EXPECT_GT(hot, 5000);
+  EXPECT_GT(cold, 5000);
+  EXPECT_LT(hot_x / std::max(hot, 1L), cold_x / std::max(cold, 1L));
 }
