@@ -178,7 +178,7 @@ Scene damage_scene(const vtk::PolyData& state, const StateColouring& colouring) 
     if (auto it = index.find(static_cast<int64_t>(id)); it != index.end()) count[it->second] += 1;
   Scene scene;
   ColourBar bar;
-  bar.title = "broken bonds per particle";
+  bar.title = "broken bonds";
   std::tie(bar.min, bar.max) = range_from_zero(colouring, count);
   Spheres spheres;
   spheres.centres = std::move(p.centres);
@@ -271,7 +271,7 @@ Scene cracks_scene(const vtk::PolyData& state) {
   }
   if (!scene.frame && !scene.has_geometry())
     throw std::runtime_error("nothing to draw: no particles and no cracks");
-  scene.legend = {{"tension crack", crack_mode_colour(1)}, {"shear crack", crack_mode_colour(2)}};
+  scene.legend = {{"tension", crack_mode_colour(1)}, {"shear", crack_mode_colour(2)}};
   return scene;
 }
 
@@ -335,7 +335,7 @@ Scene joint_damage_scene(const vtk::PolyData& state, const StateColouring& colou
   Scene scene;
   scene.frame = p.bounds();
   ColourBar bar;
-  bar.title = "asperity damage, cracks per m2";
+  bar.title = "cracks/m2";
   std::tie(bar.min, bar.max) = range_from_zero(colouring, damage);
   Mesh mesh = to_mesh(*surface);
   mesh.colours = map_values(damage, bar.map, bar.min, bar.max);
