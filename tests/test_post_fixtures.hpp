@@ -28,6 +28,7 @@ struct RunSpec {
   int samples = 60;
   double total_displacement_m = 3e-3;
   bool final_state = false;
+  double peak_normal_stress_pa = 0; // written when > 0 (rj-shear writes it)
 };
 
 // Shear stress rising linearly to the peak, then falling exponentially to the residual;
@@ -72,6 +73,7 @@ inline void write_run(const fs::path& dir, const RunSpec& s) {
                       {"joint_area_m2", 0.01},
                       {"shear_displacement_m", s.total_displacement_m},
                       {"velocity_m_per_s", 0.01}};
+  if (s.peak_normal_stress_pa > 0) j["peak_normal_stress_pa"] = s.peak_normal_stress_pa;
   std::ofstream(dir / "summary.json") << j.dump(2) << "\n";
   if (s.final_state) {
     // Two layers of particles on either side of the joint, with a side array.

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "io/atomic_file.hpp"
 #include "post/report.hpp"
 #include "post/run_series.hpp"
 #include "test_post_fixtures.hpp"
@@ -84,6 +85,25 @@ TEST_F(PostSeries, SeriesExpandsInOrder) {
   const Analysis a = analyse(runs, {});
   EXPECT_DOUBLE_EQ(a.points[0].normal_stress_pa, 1e6);
   EXPECT_DOUBLE_EQ(a.points[3].normal_stress_pa, 10e6);
+}
+
+TEST_F(PostSeries, EnvelopeUsesTheNormalStressAtThePeak) {
+  // Constant normal stiffness: the run started at 2 MPa and peaked at 2.6 MPa.
+  RunSpec a, b;
+  a.normal_stress_pa = 2e6;
+  a.peak_normal_stress_pa = 2.6e6;
+  b.normal_stress_pa = 5e6;
+  write_run(dir / "a", a);
+  write_run(dir / "b", b);
+  const Analysis an = analyse(read_inputs({dir / "a", dir / "b"}), {});
+  EXPECT_DOUBLE_EQ(an.runs[0].summary.normal_stress_pa, 2e6);
+  EXPECT_DOUBLE_EQ(an.points[0].normal_stress_pa, 2.6e6);
+  EXPECT_DOUBLE_EQ(an.points[1].normal_stress_pa, 5e6); // no peak value: the nominal one
+  nlohmann::json j = nlohmann::json::parse(rj::read_file(dir / "a" / "summary.json"));
+  j["peak_normal_stress_pa"] = -1;
+  std::ofstream(dir / "a" / "summary.json") << j.dump();
+  EXPECT_NE(error_of([&] { read_run(dir / "a"); }).find("'peak_normal_stress_pa' must be positive"),
+            std::string::npos);
 }
 
 TEST_F(PostSeries, SeriesRowDisagreeingWithSummaryWarns) {

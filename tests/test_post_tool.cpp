@@ -157,10 +157,10 @@ TEST_F(PostTool, ReportCarriesFitsAndImages) {
     std::vector<std::string> f;
     std::stringstream ss(row);
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    ASSERT_EQ(f.size(), 16u) << row;
-    const double sn = std::stod(f[1]), peak = std::stod(f[3]), barton = std::stod(f[13]);
+    ASSERT_EQ(f.size(), 17u) << row;
+    const double sn = std::stod(f[2]), peak = std::stod(f[4]), barton = std::stod(f[14]);
     EXPECT_NEAR(barton, peak, 1e-6 * peak) << row;
-    EXPECT_NEAR(std::stod(f[14]), rj::post::barton_shear_stress(sn, 12, kJcs, 30 * kDeg),
+    EXPECT_NEAR(std::stod(f[15]), rj::post::barton_shear_stress(sn, 12, kJcs, 30 * kDeg),
                 1e-6 * peak);
     ++rows;
   }

@@ -115,7 +115,7 @@ Analysis analyse(std::vector<Run> runs, const PostOptions& options) {
   });
   a.runs = std::move(runs);
   for (const Run& r : a.runs)
-    a.points.push_back({r.summary.normal_stress_pa, r.summary.peak_shear_stress_pa});
+    a.points.push_back({r.summary.envelope_normal_stress_pa(), r.summary.peak_shear_stress_pa});
   if (a.points.size() < 2)
     throw std::invalid_argument("the envelope needs at least 2 runs (Mohr-Coulomb fits c and "
                                 "phi), got " +
@@ -174,7 +174,8 @@ json summary_json(const Analysis& a, const std::vector<Figure>& figures) {
          {"peak_shear_displacement_m", s.peak_shear_displacement_m},
          {"residual_shear_stress_pa", s.residual_shear_stress_pa},
          {"peak_dilation_angle_deg", s.peak_dilation_angle_deg},
-         {"peak_friction_angle_deg", std::atan2(s.peak_shear_stress_pa, s.normal_stress_pa) / kDeg},
+         {"peak_friction_angle_deg",
+          std::atan2(s.peak_shear_stress_pa, s.envelope_normal_stress_pa()) / kDeg},
          {"cracks",
           {{"tension", s.cracks.tension},
            {"shear", s.cracks.shear},
@@ -247,15 +248,16 @@ json summary_json(const Analysis& a, const std::vector<Figure>& figures) {
 
 std::string summary_csv(const Analysis& a) {
   std::ostringstream out;
-  out << "run,normal_stress_pa,normal_stiffness_pa_per_m,peak_shear_stress_pa,"
+  out << "run,normal_stress_pa,envelope_normal_stress_pa,normal_stiffness_pa_per_m,peak_shear_"
+         "stress_pa,"
          "peak_shear_displacement_m,residual_shear_stress_pa,peak_dilation_angle_deg,"
          "cracks_tension,cracks_shear,cracks_on_joint,cracks_off_joint,"
          "mohr_coulomb_shear_stress_pa,patton_shear_stress_pa,barton_shear_stress_pa,"
          "barton_z2_shear_stress_pa,run_dir\n";
   for (size_t i = 0; i < a.runs.size(); ++i) {
     const RunSummary& s = a.runs[i].summary;
-    const double sn = s.normal_stress_pa;
-    out << csv_field(a.runs[i].name) << ',' << exact(sn) << ','
+    const double sn = a.points[i].normal_stress_pa;
+    out << csv_field(a.runs[i].name) << ',' << exact(s.normal_stress_pa) << ',' << exact(sn) << ','
         << exact(s.normal_stiffness_pa_per_m) << ',' << exact(s.peak_shear_stress_pa) << ','
         << exact(s.peak_shear_displacement_m) << ',' << exact(s.residual_shear_stress_pa) << ','
         << exact(s.peak_dilation_angle_deg) << ',' << s.cracks.tension << ',' << s.cracks.shear
@@ -316,8 +318,10 @@ std::string report_html(const Analysis& a, const std::vector<Figure>& figures) {
        ".damage{display:flex;flex-wrap:wrap;gap:1em}.damage figure{width:48%}\n"
        "</style>\n</head>\n<body>\n<h1>Direct shear report</h1>\n";
   h << "<p>" << a.runs.size() << " runs, normal stress "
-    << fixed(a.points.front().normal_stress_pa / mpa, 3) << " to "
-    << fixed(a.points.back().normal_stress_pa / mpa, 3) << " MPa.</p>\n";
+    << fixed(a.runs.front().summary.normal_stress_pa / mpa, 3) << " to "
+    << fixed(a.runs.back().summary.normal_stress_pa / mpa, 3)
+    << " MPa. Envelope points are at the normal stress at the peak where the run records it."
+       "</p>\n";
 
   h << "<h2>Strength envelope</h2>\n";
   figures_of("envelope");
@@ -373,27 +377,29 @@ std::string report_html(const Analysis& a, const std::vector<Figure>& figures) {
   }
 
   h << "<h2>Runs</h2>\n<table id=\"runs\">\n<tr><th>run</th><th>&sigma;<sub>n</sub> (MPa)</th>"
-       "<th>&tau;<sub>peak</sub> (MPa)</th><th>&delta;<sub>s</sub> at peak (mm)</th>"
+       "<th>&sigma;<sub>n</sub> at peak (MPa)</th><th>&tau;<sub>peak</sub> "
+       "(MPa)</th><th>&delta;<sub>s</sub> at peak (mm)</th>"
        "<th>&tau;<sub>residual</sub> (MPa)</th><th>peak dilation angle (&deg;)</th>"
        "<th>Mohr-Coulomb (MPa)</th><th>Patton (MPa)</th><th>Barton fit (MPa)</th>"
        "<th>Barton from Z2 (MPa)</th><th>tension cracks</th><th>shear cracks</th>"
        "<th>cracks on joint</th><th>cracks off joint</th></tr>\n";
   for (size_t i = 0; i < a.runs.size(); ++i) {
     const RunSummary& s = a.runs[i].summary;
+    const double sn = a.points[i].normal_stress_pa;
     const std::string k = "runs." + std::to_string(i) + ".";
     h << "<tr data-run=\"" << escape(a.runs[i].name) << "\"><td>" << escape(a.runs[i].name)
       << "</td><td>" << value_span(k + "normal_stress_mpa", s.normal_stress_pa / mpa, 3)
-      << "</td><td>" << value_span(k + "peak_shear_stress_mpa", s.peak_shear_stress_pa / mpa, 3)
-      << "</td><td>"
+      << "</td><td>" << value_span(k + "envelope_normal_stress_mpa", sn / mpa, 3) << "</td><td>"
+      << value_span(k + "peak_shear_stress_mpa", s.peak_shear_stress_pa / mpa, 3) << "</td><td>"
       << value_span(k + "peak_shear_displacement_mm", s.peak_shear_displacement_m * 1e3, 3)
       << "</td><td>"
       << value_span(k + "residual_shear_stress_mpa", s.residual_shear_stress_pa / mpa, 3)
       << "</td><td>" << value_span(k + "peak_dilation_angle_deg", s.peak_dilation_angle_deg, 2)
-      << "</td><td>" << fixed(mc.shear_stress(s.normal_stress_pa) / mpa, 3) << "</td><td>"
-      << fixed(pt.shear_stress(s.normal_stress_pa) / mpa, 3) << "</td><td>"
-      << (a.barton ? fixed(a.barton->shear_stress(s.normal_stress_pa) / mpa, 3) : "-")
-      << "</td><td>" << (a.barton_z2 ? fixed(a.barton_z2->shear_stress_pa[i] / mpa, 3) : "-")
-      << "</td><td>" << value_span(k + "cracks_tension", double(s.cracks.tension), 0) << "</td><td>"
+      << "</td><td>" << fixed(mc.shear_stress(sn) / mpa, 3) << "</td><td>"
+      << fixed(pt.shear_stress(sn) / mpa, 3) << "</td><td>"
+      << (a.barton ? fixed(a.barton->shear_stress(sn) / mpa, 3) : "-") << "</td><td>"
+      << (a.barton_z2 ? fixed(a.barton_z2->shear_stress_pa[i] / mpa, 3) : "-") << "</td><td>"
+      << value_span(k + "cracks_tension", double(s.cracks.tension), 0) << "</td><td>"
       << value_span(k + "cracks_shear", double(s.cracks.shear), 0) << "</td><td>"
       << value_span(k + "cracks_on_joint", double(s.cracks.on_joint), 0) << "</td><td>"
       << value_span(k + "cracks_off_joint", double(s.cracks.off_joint), 0) << "</td></tr>\n";

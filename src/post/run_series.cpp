@@ -155,6 +155,11 @@ RunSummary read_run_summary(const fs::path& file) {
   s.joint_area_m2 = finite(j, file, "joint_area_m2");
   s.shear_displacement_m = finite(j, file, "shear_displacement_m");
   s.velocity_m_per_s = finite(j, file, "velocity_m_per_s");
+  if (j.contains("peak_normal_stress_pa")) {
+    s.peak_normal_stress_pa = finite(j, file, "peak_normal_stress_pa");
+    if (!(s.peak_normal_stress_pa > 0))
+      throw std::runtime_error(file.string() + ": 'peak_normal_stress_pa' must be positive");
+  }
   if (!(s.normal_stress_pa > 0))
     throw std::runtime_error(file.string() + ": 'normal_stress_pa' must be positive");
   return s;

@@ -49,6 +49,14 @@ struct RunSummary {
   double joint_area_m2 = 0;
   double shear_displacement_m = 0;
   double velocity_m_per_s = 0;
+  // Optional (rj-shear writes it): the normal stress at the peak, which under constant normal
+  // stiffness differs from the initial one. 0 when absent.
+  double peak_normal_stress_pa = 0;
+
+  // The normal stress of the run's envelope point: at the peak when known, else the nominal.
+  double envelope_normal_stress_pa() const {
+    return peak_normal_stress_pa > 0 ? peak_normal_stress_pa : normal_stress_pa;
+  }
 };
 
 struct Run {
