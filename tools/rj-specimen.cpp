@@ -9,7 +9,9 @@
 #include "io/atomic_file.hpp"
 #include "io/material_file.hpp"
 #include "io/model_state.hpp"
+#include "joint/insert_joint.hpp"
 #include "procedure/specimen.hpp"
+#include "surface/import.hpp"
 
 namespace {
 
@@ -49,13 +51,22 @@ int main(int argc, char** argv) {
         "locked-in isotropic stress before bonding (default: the material file's)")(
         "threads", po::value<int>()->default_value(0), "OpenMP threads (0: default)")(
         "output,o", po::value<std::string>()->required(), "specimen state file (.vtp)")(
-        "summary", po::value<std::string>(),
-        "JSON summary of the genesis")("quiet,q", "no progress on stderr");
+        "summary", po::value<std::string>(), "JSON summary of the genesis")(
+        "joint", po::value<std::string>(),
+        "joint surface (rj-import output, or any surface rj-import reads) to insert: its "
+        "footprint is centred on the specimen's and must cover it")(
+        "joint-offset", po::value<std::string>()->default_value("0"),
+        "height of the joint's mean plane above the specimen's mid-height (length)")(
+        "joint-bonded",
+        "bonds across the joint become bonded smooth joints (strengths from the "
+        "material's [smooth_joint]); default: unbonded")("quiet,q", "no progress on stderr");
     po::variables_map vm;
-    if (!rj::cli::parse(argc, argv, "rj-specimen",
-                        "rj-specimen --shape box|cylinder|disc --size ... --rmin R [--ratio 1.66] "
-                        "--material M.ini [--seed S] -o SPECIMEN.vtp [--summary S.json]",
-                        opts, nullptr, vm))
+    if (!rj::cli::parse(
+            argc, argv, "rj-specimen",
+            "rj-specimen --shape box|cylinder|disc --size ... --rmin R [--ratio 1.66] "
+            "--material M.ini [--seed S] [--joint SURFACE [--joint-offset DZ] [--joint-bonded]] "
+            "-o SPECIMEN.vtp [--summary S.json]",
+            opts, nullptr, vm))
       return 0;
     rj::cli::require_output_dir(vm, "output");
     rj::cli::require_output_dir(vm, "summary");
@@ -81,11 +92,45 @@ int main(int argc, char** argv) {
     if (threads < 0) throw std::invalid_argument("--threads must not be negative");
     if (threads > 0) omp_set_num_threads(threads);
     const bool quiet = vm.count("quiet") > 0;
+    // The surface is read first: a bad file fails before the genesis, not after.
+    rj::TriangleMesh surface;
+    rj::JointInsertion insertion;
+    const bool with_joint = vm.count("joint") > 0;
+    if (with_joint) {
+      surface = rj::load_surface(vm["joint"].as<std::string>());
+      insertion.offset = rj::cli::quantity(vm, "joint-offset", rj::Dimension::length);
+      insertion.bonded = vm.count("joint-bonded") > 0;
+      if (spec.shape != rj::SpecimenShape::box)
+        throw std::invalid_argument("--joint needs --shape box (the shear box holds a box)");
+    } else if (vm.count("joint-bonded") || !vm["joint-offset"].defaulted()) {
+      throw std::invalid_argument("--joint-offset and --joint-bonded need --joint");
+    }
     rj::SpecimenReport r;
-    const rj::Model m = rj::make_specimen(mat.material, spec, &r, [&](const std::string& s) {
+    rj::Model m = rj::make_specimen(mat.material, spec, &r, [&](const std::string& s) {
       if (!quiet) rj::cli::info("rj-specimen", s);
     });
-    char json[1024];
+    rj::JointReport jr;
+    if (with_joint) {
+      jr = rj::insert_joint(m, surface, insertion);
+      if (!quiet) {
+        std::ostringstream msg;
+        msg << "joint inserted: " << jr.smooth_joints << " smooth joints (" << jr.bonded_joints
+            << " bonded), " << jr.bonds_replaced << " bonds replaced, area "
+            << jr.joint_area_m2 * 1e6 << " mm2";
+        rj::cli::info("rj-specimen", msg.str());
+      }
+    }
+    char joint_json[512] = "";
+    if (with_joint)
+      std::snprintf(joint_json, sizeof joint_json,
+                    ", \"joint\": \"%s\", \"joint_offset_m\": %.9g, \"joint_bonded\": %s, "
+                    "\"smooth_joints\": %zu, \"bonded_smooth_joints\": %zu, "
+                    "\"bonds_replaced\": %zu, \"joint_area_m2\": %.9g, "
+                    "\"particles_above\": %zu, \"particles_below\": %zu",
+                    vm["joint"].as<std::string>().c_str(), insertion.offset,
+                    insertion.bonded ? "true" : "false", jr.smooth_joints, jr.bonded_joints,
+                    jr.bonds_replaced, jr.joint_area_m2, jr.particles_above, jr.particles_below);
+    char json[2048];
     std::snprintf(
         json, sizeof json,
         "{\"shape\": \"%s\", \"size_m\": [%.9g, %.9g, %.9g], \"rmin_m\": %.9g, \"ratio\": %.6g, "
@@ -93,12 +138,12 @@ int main(int argc, char** argv) {
         "\"coordination\": %.4f, \"contact_coordination\": %.4f, \"bonds\": %zu, "
         "\"floaters_removed\": %zu, \"locked_in_stress_pa\": %.6g, "
         "\"target_isotropic_stress_pa\": %.6g, \"max_bond_gap_m\": %.6g, "
-        "\"bond_gap_tolerance_m\": %.6g, \"steps\": %ld, \"genesis_s\": %.3f}\n",
+        "\"bond_gap_tolerance_m\": %.6g, \"steps\": %ld, \"genesis_s\": %.3f%s}\n",
         rj::shape_name(spec.shape), spec.size.x(), spec.size.y(), spec.size.z(), spec.rmin,
         spec.ratio, static_cast<unsigned long>(spec.seed), r.particles, r.porosity, spec.porosity,
         r.coordination, r.contact_coordination, r.bonds, r.floaters_removed, r.locked_in_stress_pa,
         spec.isotropic_stress, r.max_bond_gap, spec.bond_gap * spec.rmin,
-        static_cast<long>(r.steps), r.genesis_s);
+        static_cast<long>(r.steps), r.genesis_s, joint_json);
     rj::save_model(vm["output"].as<std::string>(), m);
     if (vm.count("summary"))
       rj::write_file_atomic(vm["summary"].as<std::string>(), json);

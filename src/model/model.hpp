@@ -73,6 +73,11 @@ struct Model {
   std::vector<AppliedLoad> loads;
   Material material;
   Vec3 gravity = Vec3::Zero(); // m/s2
+  // Local damping acts on each particle's motion relative to the block it belongs to: the
+  // particles below the joint (side -1) and above it (side +1) move with these velocities
+  // (m/s) when a shear box carries them. Damping absolute velocities instead would drag a
+  // block that moves as a whole, as the forces on its particles fluctuate.
+  Vec3 frame_velocity_below = Vec3::Zero(), frame_velocity_above = Vec3::Zero();
 
   double time = 0.0; // s
   int64_t step = 0;

@@ -215,7 +215,10 @@ private:
         p_.x[k] += p_.v[k] * dt_;
         continue;
       }
-      p_.v[k] += damped(p_.f[k], p_.v[k], alpha) * (dt_ / p_.mass[k]);
+      const Vec3 relative = p_.side[k] == 0 ? p_.v[k]
+                                            : p_.v[k] - (p_.side[k] > 0 ? m_.frame_velocity_above
+                                                                        : m_.frame_velocity_below);
+      p_.v[k] += damped(p_.f[k], relative, alpha) * (dt_ / p_.mass[k]);
       p_.w[k] += damped(p_.t[k], p_.w[k], alpha) * (dt_ / p_.inertia[k]);
       p_.x[k] += p_.v[k] * dt_;
     }

@@ -1,0 +1,283 @@
+#include "procedure/direct_shear.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "joint/joint_surface.hpp"
+#include "solve/balance.hpp"
+#include "solve/cycle.hpp"
+#include "solve/neighbors.hpp"
+
+namespace rj {
+namespace {
+
+struct Box {
+  Vec3 lo, hi;
+};
+
+Box particle_box(const Particles& p) {
+  Box b{Vec3::Constant(INFINITY), Vec3::Constant(-INFINITY)};
+  for (size_t k = 0; k < p.size(); ++k) {
+    b.lo = b.lo.cwiseMin(p.x[k] - Vec3::Constant(p.r[k]));
+    b.hi = b.hi.cwiseMax(p.x[k] + Vec3::Constant(p.r[k]));
+  }
+  return b;
+}
+
+bool is_upper_side(const std::string& name) {
+  return name.rfind("upper ", 0) == 0;
+}
+bool is_lower_side(const std::string& name) {
+  return name.rfind("lower ", 0) == 0;
+}
+
+const Wall& wall_named(const Model& m, const std::string& name) {
+  for (const Wall& w : m.walls)
+    if (w.name == name) return w;
+  throw std::runtime_error("the model has no shear box (wall '" + name + "' missing)");
+}
+
+Wall& wall_named(Model& m, const std::string& name) {
+  return const_cast<Wall&>(wall_named(static_cast<const Model&>(m), name));
+}
+
+double mean_radius(const Particles& p) {
+  double s = 0.0;
+  for (double r : p.r) s += r;
+  return s / static_cast<double>(p.size());
+}
+
+double contact_area(const ShearProgress& s, double ds) {
+  return std::max(s.lower_length - ds, 1e-3 * s.lower_length) * s.width;
+}
+
+// The platen's target for the current dilation.
+double target_normal_stress(const DirectShear& spec, const ShearProgress& s, double dn) {
+  if (s.phase != ShearProgress::Phase::shear) return spec.normal_stress;
+  return spec.normal_stress + spec.normal_stiffness * dn;
+}
+
+void check(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+
+} // namespace
+
+double shear_velocity(const Model& m, const DirectShear& spec) {
+  if (spec.velocity > 0.0) return spec.velocity;
+  const double rmin = *std::min_element(m.particles.r.begin(), m.particles.r.end());
+  const double per_step = spec.step_displacement > 0.0 ? spec.step_displacement : 5e-5 * rmin;
+  return per_step / m.dt;
+}
+
+ShearProgress start_direct_shear(Model& m, const DirectShear& spec) {
+  check(std::isfinite(spec.normal_stress) && spec.normal_stress > 0.0,
+        "the normal stress must be positive");
+  check(std::isfinite(spec.normal_stiffness) && spec.normal_stiffness >= 0.0,
+        "the normal stiffness must not be negative");
+  check(std::isfinite(spec.shear_displacement) && spec.shear_displacement > 0.0,
+        "the shear displacement must be positive");
+  check(std::isfinite(spec.velocity) && spec.velocity >= 0.0, "the velocity must not be negative");
+  check(std::isfinite(spec.gap) && spec.gap >= 0.0, "the box gap must not be negative");
+  check(spec.rows >= 2, "the curve needs at least 2 rows");
+  check(m.particles.size() > 0, "the specimen has no particles");
+  check(m.joint != nullptr, "the specimen has no joint (make it with rj-specimen --joint)");
+  check(m.walls.empty(), "the specimen has walls already (is it a test in progress? use --resume)");
+
+  const Particles& p = m.particles;
+  const Box box = particle_box(p);
+  const Vec3 size = box.hi - box.lo;
+  check(spec.shear_displacement < 0.5 * size.x(),
+        "the shear displacement must be less than half the box's length");
+  const Bounds sb = m.joint->mesh.bounds();
+  const double gap = spec.gap > 0.0 ? spec.gap : mean_radius(p);
+  // The halves stop short of the joint's height range by half the gap each.
+  const double lower_top = sb.min.z() - 0.5 * gap, upper_bottom = sb.max.z() + 0.5 * gap;
+  check(lower_top > box.lo.z() + 2.0 * mean_radius(p) &&
+            upper_bottom < box.hi.z() - 2.0 * mean_radius(p),
+        "the joint's height range and the box gap leave no room for the box halves: make the "
+        "specimen taller");
+
+  // Side walls a little wider than the specimen, so that particles at its edges stay held; the
+  // upper half's reach far above the top so the dilating block stays inside.
+  const double margin = 2.0 * mean_radius(p);
+  const Vec3 c = 0.5 * (box.lo + box.hi);
+  auto sides = [&](const std::string& half, double z0, double z1) {
+    const double zc = 0.5 * (z0 + z1), hz = 0.5 * (z1 - z0);
+    m.walls.push_back(Wall::rectangle(half + " x-", Vec3(box.lo.x(), c.y(), zc), Vec3::UnitX(),
+                                      Vec3::UnitY(), 0.5 * size.y() + margin, hz));
+    m.walls.push_back(Wall::rectangle(half + " x+", Vec3(box.hi.x(), c.y(), zc), -Vec3::UnitX(),
+                                      Vec3::UnitY(), 0.5 * size.y() + margin, hz));
+    m.walls.push_back(Wall::rectangle(half + " y-", Vec3(c.x(), box.lo.y(), zc), Vec3::UnitY(),
+                                      Vec3::UnitX(), 0.5 * size.x() + margin, hz));
+    m.walls.push_back(Wall::rectangle(half + " y+", Vec3(c.x(), box.hi.y(), zc), -Vec3::UnitY(),
+                                      Vec3::UnitX(), 0.5 * size.x() + margin, hz));
+  };
+  sides("lower", box.lo.z() - margin, lower_top);
+  sides("upper", upper_bottom, box.hi.z() + size.z());
+  m.walls.push_back(Wall::plane("bottom", box.lo, Vec3::UnitZ()));
+  Wall top = Wall::plane("top", box.hi, -Vec3::UnitZ());
+  top.servo.active = true;
+  top.servo.target_stress = spec.normal_stress;
+  top.servo.relaxation = 0.2;
+  top.area = size.x() * size.y();
+  m.walls.push_back(top);
+  for (Wall& w : m.walls) {
+    if (w.finite) w.area = 4.0 * w.half_u * w.half_v;
+    w.friction = 0.0;
+  }
+  wall_named(m, "top").area = size.x() * size.y();
+  rebuild_neighbors(m, true);
+  // The servo's speed cap: no faster than the particles can follow.
+  wall_named(m, "top").servo.max_speed = 1e-3 * mean_radius(p) / m.dt;
+
+  ShearProgress s;
+  s.lower_length = size.x();
+  s.width = size.y();
+  s.cracks_before = static_cast<int64_t>(m.cracks.size());
+  return s;
+}
+
+ShearRow read_shear_box(const Model& m, const ShearProgress& s) {
+  ShearRow r;
+  const bool shearing = s.phase != ShearProgress::Phase::consolidate;
+  const Wall& top = wall_named(m, "top");
+  if (shearing) {
+    r.time = m.time - s.shear_start_time;
+    r.shear_displacement = wall_named(m, "upper x-").point.x() - s.upper_start_x;
+    r.normal_displacement = top.point.z() - s.platen_start_z;
+  }
+  const double area = contact_area(s, r.shear_displacement);
+  double upper = 0.0, lower = 0.0;
+  for (const Wall& w : m.walls) {
+    if (is_upper_side(w.name)) upper += w.force.x();
+    if (is_lower_side(w.name)) lower += w.force.x();
+  }
+  // The particles push the driven half back (-x) and drag the fixed one along (+x).
+  r.shear_stress = 0.5 * (lower - upper) / area;
+  r.normal_stress = -top.force.dot(top.normal) / area;
+  for (size_t k = static_cast<size_t>(s.cracks_before); k < m.cracks.size(); ++k) {
+    const Crack& c = m.cracks[k];
+    r.cracks_tension += c.mode == CrackMode::tension;
+    r.cracks_shear += c.mode == CrackMode::shear;
+    r.cracks_on_joint += c.on_joint;
+  }
+  for (const SmoothJoint& j : m.smooth_joints) {
+    r.joints_bonded += j.state == JointState::bonded;
+    r.joints_sticking += j.state == JointState::sticking;
+    r.joints_sliding += j.state == JointState::sliding;
+    r.joints_open += j.state == JointState::open;
+  }
+  return r;
+}
+
+void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
+                      const ShearEvents& events) {
+  using Phase = ShearProgress::Phase;
+  Wall& top = wall_named(m, "top");
+  const double row_step = spec.shear_displacement / (spec.rows - 1);
+  while (s.phase != Phase::done) {
+    if (s.phase == Phase::consolidate) {
+      step(m);
+      ++s.phase_steps;
+      const double err = std::abs(top.normal_stress() - spec.normal_stress) / spec.normal_stress;
+      // Checked now and then: the ratio costs a pass over every contact.
+      if (s.phase_steps % 100 == 0 && err < spec.consolidation_tolerance &&
+          unbalanced_force_ratio(m) < spec.equilibrium_ratio) {
+        s.phase = Phase::shear;
+        s.phase_steps = 0;
+        s.velocity = shear_velocity(m, spec);
+        s.shear_start_time = m.time;
+        s.upper_start_x = wall_named(m, "upper x-").point.x();
+        s.platen_start_z = top.point.z();
+        for (Wall& w : m.walls)
+          if (is_upper_side(w.name)) w.velocity = Vec3(s.velocity, 0.0, 0.0);
+        m.frame_velocity_above = Vec3(s.velocity, 0.0, 0.0);
+        if (events.phase_change) {
+          std::ostringstream msg;
+          msg << "consolidated to " << top.normal_stress() / 1e6 << " MPa in " << m.step
+              << " steps; shearing at " << s.velocity << " m/s";
+          events.phase_change(msg.str());
+        }
+        const ShearRow first = read_shear_box(m, s);
+        s.rows.push_back(first);
+        s.rows_done = 1;
+        if (events.row) events.row(first);
+      } else if (s.phase_steps >= spec.max_consolidation_steps) {
+        std::ostringstream msg;
+        msg << "consolidation did not reach " << spec.normal_stress / 1e6 << " MPa within "
+            << spec.max_consolidation_steps << " steps (at " << top.normal_stress() / 1e6
+            << " MPa, unbalanced force ratio " << unbalanced_force_ratio(m) << ")";
+        throw std::runtime_error(msg.str());
+      }
+    } else {
+      // CNS: the platen's target follows the dilation; the corrected area follows the shear.
+      const double ds = wall_named(m, "upper x-").point.x() - s.upper_start_x;
+      const double dn = top.point.z() - s.platen_start_z;
+      top.area = contact_area(s, ds);
+      top.servo.target_stress = target_normal_stress(spec, s, dn);
+      step(m);
+      ++s.phase_steps;
+      const ShearRow now = read_shear_box(m, s);
+      if (now.shear_displacement >= s.rows_done * row_step * (1.0 - 1e-12)) {
+        s.rows.push_back(now);
+        ++s.rows_done;
+        if (events.row) events.row(now);
+      }
+      if (s.rows_done >= spec.rows) {
+        s.phase = Phase::done;
+        for (Wall& w : m.walls) w.velocity.setZero();
+        m.frame_velocity_above.setZero();
+        top.servo.active = false;
+        if (events.phase_change) events.phase_change("sheared");
+        break;
+      }
+    }
+    if (events.after_step && !events.after_step(m, s)) return;
+  }
+}
+
+ShearSummary summarize_shear(const std::vector<ShearRow>& rows, const DirectShear& spec) {
+  ShearSummary out;
+  out.normal_stress = spec.normal_stress;
+  out.normal_stiffness = spec.normal_stiffness;
+  if (rows.empty()) return out;
+  size_t peak = 0;
+  for (size_t k = 0; k < rows.size(); ++k)
+    if (rows[k].shear_stress > rows[peak].shear_stress) peak = k;
+  out.peak_shear_stress = rows[peak].shear_stress;
+  out.peak_shear_displacement = rows[peak].shear_displacement;
+  out.peak_normal_stress = rows[peak].normal_stress;
+  const double end = rows.back().shear_displacement;
+  double tau = 0.0, sigma = 0.0;
+  int count = 0;
+  for (const ShearRow& r : rows)
+    if (r.shear_displacement >= 0.9 * end) tau += r.shear_stress, sigma += r.normal_stress, ++count;
+  out.residual_shear_stress = count ? tau / count : 0.0;
+  out.residual_normal_stress = count ? sigma / count : 0.0;
+  const size_t window = std::max<size_t>(5, rows.size() / 20);
+  double steepest = -INFINITY;
+  for (size_t a = 0; a + window <= rows.size(); ++a) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (size_t k = a; k < a + window; ++k) {
+      const double x = rows[k].shear_displacement, y = rows[k].normal_displacement;
+      sx += x, sy += y, sxx += x * x, sxy += x * y;
+    }
+    const double n = static_cast<double>(window), den = n * sxx - sx * sx;
+    if (den > 0.0) steepest = std::max(steepest, (n * sxy - sx * sy) / den);
+  }
+  out.peak_dilation_angle =
+      std::isfinite(steepest) ? std::atan(steepest) * 180.0 / std::numbers::pi : 0.0;
+  out.final_normal_displacement = rows.back().normal_displacement;
+  const ShearRow& last = rows.back();
+  out.cracks_tension = last.cracks_tension;
+  out.cracks_shear = last.cracks_shear;
+  out.cracks_on_joint = last.cracks_on_joint;
+  out.cracks_off_joint = last.cracks_tension + last.cracks_shear - last.cracks_on_joint;
+  return out;
+}
+
+} // namespace rj

@@ -1,0 +1,97 @@
+#pragma once
+// The numerical direct shear test of a jointed box specimen: a shear box of rigid walls split
+// at the joint, the lower half fixed, the upper half moved along +x at constant velocity, and
+// a top platen whose servo holds the normal stress (CNL) or raises it with the dilation,
+// sigma_n = sigma_n0 + K dn (CNS). Phases: consolidate to sigma_n0, then shear.
+//
+// Stresses are over the area the two halves still share, (L - ds) W (the corrected area).
+// The shear stress is the mean of the force the driven upper half needs and the force the
+// fixed lower half feels, divided by that area.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "model/model.hpp"
+
+namespace rj {
+
+struct DirectShear {
+  double normal_stress = 1e6;            // sigma_n0 (Pa)
+  double normal_stiffness = 0.0;         // K (Pa/m); 0: constant normal load
+  double shear_displacement = 5e-3;      // m
+  double velocity = 0.0;                 // m/s of the upper half; 0: step_displacement / dt
+  double step_displacement = 0.0;        // m per time step when velocity is 0; 0: 5e-5 x rmin
+  double gap = 0.0;                      // m between the halves around the joint's height range;
+                                         // 0: the mean particle radius
+  int rows = 400;                        // curve rows over the shear phase
+  double consolidation_tolerance = 0.01; // relative error of sigma_n to end consolidation
+  double equilibrium_ratio = 1e-2;       // and the unbalanced force ratio
+  int64_t max_consolidation_steps = 200000;
+};
+
+// One row of the shear curve (SI units).
+struct ShearRow {
+  double time = 0.0;                // s since the shear phase began
+  double shear_displacement = 0.0;  // m
+  double normal_displacement = 0.0; // m, dilation positive (the platen's rise since shear began)
+  double shear_stress = 0.0;        // Pa
+  double normal_stress = 0.0;       // Pa
+  int64_t cracks_tension = 0, cracks_shear = 0, cracks_on_joint = 0;
+  int64_t joints_bonded = 0, joints_sticking = 0, joints_sliding = 0, joints_open = 0;
+};
+
+// Where a test stands: everything, besides the model, that decides what happens next, so a
+// run resumed from a checkpoint continues as the uninterrupted one.
+struct ShearProgress {
+  enum class Phase { consolidate = 0, shear = 1, done = 2 } phase = Phase::consolidate;
+  int64_t phase_steps = 0;                // steps in the current phase
+  double velocity = 0.0;                  // m/s of the upper half (fixed when shear begins)
+  double shear_start_time = 0.0;          // s
+  double upper_start_x = 0.0;             // m, the upper half's x- wall when shear began
+  double platen_start_z = 0.0;            // m
+  double lower_length = 0.0, width = 0.0; // m, the box's inner size in plan
+  int64_t cracks_before = 0;              // cracks present when the test began
+  int rows_done = 0;                      // curve rows recorded
+  std::vector<ShearRow> rows;
+};
+
+// Builds the shear box around a jointed box specimen (which has no walls) and sets the
+// platen's servo to the initial normal stress. Throws std::invalid_argument on a specimen
+// without a joint or bad parameters.
+ShearProgress start_direct_shear(Model& m, const DirectShear& spec);
+
+// The readings of the box at this step.
+ShearRow read_shear_box(const Model& m, const ShearProgress& s);
+
+struct ShearEvents {
+  // After each step: return false to stop early (the progress can be saved and resumed).
+  std::function<bool(const Model&, const ShearProgress&)> after_step;
+  std::function<void(const ShearRow&)> row;             // each curve row as it is recorded
+  std::function<void(const std::string&)> phase_change; // "consolidated ...", "sheared ..."
+};
+
+// Runs the test from where the progress stands to its end (or until after_step says stop).
+// Throws std::runtime_error when consolidation does not reach the normal stress.
+void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
+                      const ShearEvents& events = {});
+
+struct ShearSummary {
+  double normal_stress = 0.0, normal_stiffness = 0.0;            // Pa, Pa/m
+  double peak_shear_stress = 0.0, peak_shear_displacement = 0.0; // Pa, m
+  double peak_normal_stress = 0.0;                               // Pa, sigma_n at the peak
+  double residual_shear_stress = 0.0;     // Pa: mean over the last 10% of shear
+  double residual_normal_stress = 0.0;    // Pa: the same for sigma_n
+  double peak_dilation_angle = 0.0;       // deg: steepest dn/ds slope
+  double final_normal_displacement = 0.0; // m
+  int64_t cracks_tension = 0, cracks_shear = 0, cracks_on_joint = 0, cracks_off_joint = 0;
+};
+
+// The figures of a finished curve. The dilation slope is a least-squares fit over a window
+// of a twentieth of the rows (at least 5).
+ShearSummary summarize_shear(const std::vector<ShearRow>& rows, const DirectShear& spec);
+
+// Velocity the test uses for the model's time step (m/s).
+double shear_velocity(const Model& m, const DirectShear& spec);
+
+} // namespace rj

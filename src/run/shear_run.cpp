@@ -1,0 +1,465 @@
+#include "run/shear_run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/atomic_file.hpp"
+#include "io/model_state.hpp"
+#include "io/vtk_xml.hpp"
+#include "joint/joint_surface.hpp"
+
+namespace rj {
+
+const char* const shear_curve_header =
+    "time_s,shear_displacement_m,normal_displacement_m,shear_stress_pa,normal_stress_pa,"
+    "cracks_tension,cracks_shear,cracks_on_joint,joints_bonded,joints_sticking,joints_sliding,"
+    "joints_open";
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+constexpr int run_format = 1;
+
+json options_json(const ShearRunOptions& o, bool series) {
+  const DirectShear& t = o.test;
+  return {{"rockjoint_shear_run", run_format},
+          {"specimen", fs::absolute(o.specimen).string()},
+          {"series", series},
+          {"normal_stresses_pa", o.normal_stresses},
+          {"normal_stiffness_pa_per_m", t.normal_stiffness},
+          {"shear_displacement_m", t.shear_displacement},
+          {"velocity_m_per_s", t.velocity},
+          {"step_displacement_m", t.step_displacement},
+          {"gap_m", t.gap},
+          {"rows", t.rows},
+          {"consolidation_tolerance", t.consolidation_tolerance},
+          {"equilibrium_ratio", t.equilibrium_ratio},
+          {"max_consolidation_steps", t.max_consolidation_steps},
+          {"frames", o.frames},
+          {"checkpoint_every", o.checkpoint_every}};
+}
+
+ShearRunOptions options_from(const json& j, const fs::path& file) {
+  try {
+    if (j.at("rockjoint_shear_run").get<int>() != run_format)
+      throw std::runtime_error("unsupported run format");
+    ShearRunOptions o;
+    o.specimen = j.at("specimen").get<std::string>();
+    o.normal_stresses = j.at("normal_stresses_pa").get<std::vector<double>>();
+    DirectShear& t = o.test;
+    t.normal_stiffness = j.at("normal_stiffness_pa_per_m").get<double>();
+    t.shear_displacement = j.at("shear_displacement_m").get<double>();
+    t.velocity = j.at("velocity_m_per_s").get<double>();
+    t.step_displacement = j.at("step_displacement_m").get<double>();
+    t.gap = j.at("gap_m").get<double>();
+    t.rows = j.at("rows").get<int>();
+    t.consolidation_tolerance = j.at("consolidation_tolerance").get<double>();
+    t.equilibrium_ratio = j.at("equilibrium_ratio").get<double>();
+    t.max_consolidation_steps = j.at("max_consolidation_steps").get<int64_t>();
+    o.frames = j.at("frames").get<int>();
+    o.checkpoint_every = j.at("checkpoint_every").get<int64_t>();
+    if (o.normal_stresses.empty()) throw std::runtime_error("no normal stress");
+    return o;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(file.string() + ": not a usable run description (" + e.what() + ")");
+  }
+}
+
+json read_json(const fs::path& file) {
+  if (!fs::exists(file)) throw std::runtime_error(file.string() + ": no such file");
+  try {
+    return json::parse(read_file(file));
+  } catch (const json::exception& e) {
+    throw std::runtime_error(file.string() + ": corrupt JSON (" + e.what() + ")");
+  }
+}
+
+void write_json(const fs::path& file, const json& j) {
+  write_file_atomic(file, j.dump(2) + "\n");
+}
+
+std::vector<double> row_values(const ShearRow& r) {
+  return {r.time,
+          r.shear_displacement,
+          r.normal_displacement,
+          r.shear_stress,
+          r.normal_stress,
+          static_cast<double>(r.cracks_tension),
+          static_cast<double>(r.cracks_shear),
+          static_cast<double>(r.cracks_on_joint),
+          static_cast<double>(r.joints_bonded),
+          static_cast<double>(r.joints_sticking),
+          static_cast<double>(r.joints_sliding),
+          static_cast<double>(r.joints_open)};
+}
+
+ShearRow row_from(const std::vector<double>& v) {
+  if (v.size() != 12) throw std::runtime_error("a curve row needs 12 values");
+  ShearRow r;
+  r.time = v[0], r.shear_displacement = v[1], r.normal_displacement = v[2];
+  r.shear_stress = v[3], r.normal_stress = v[4];
+  r.cracks_tension = static_cast<int64_t>(v[5]), r.cracks_shear = static_cast<int64_t>(v[6]);
+  r.cracks_on_joint = static_cast<int64_t>(v[7]), r.joints_bonded = static_cast<int64_t>(v[8]);
+  r.joints_sticking = static_cast<int64_t>(v[9]), r.joints_sliding = static_cast<int64_t>(v[10]);
+  r.joints_open = static_cast<int64_t>(v[11]);
+  return r;
+}
+
+json progress_json(const ShearProgress& s) {
+  json rows = json::array();
+  for (const ShearRow& r : s.rows) rows.push_back(row_values(r));
+  return {{"phase", static_cast<int>(s.phase)},
+          {"phase_steps", s.phase_steps},
+          {"velocity_m_per_s", s.velocity},
+          {"shear_start_time_s", s.shear_start_time},
+          {"upper_start_x_m", s.upper_start_x},
+          {"platen_start_z_m", s.platen_start_z},
+          {"lower_length_m", s.lower_length},
+          {"width_m", s.width},
+          {"cracks_before", s.cracks_before},
+          {"rows_done", s.rows_done},
+          {"rows", rows}};
+}
+
+ShearProgress progress_from(const json& j, const fs::path& file) {
+  try {
+    ShearProgress s;
+    const int phase = j.at("phase").get<int>();
+    if (phase < 0 || phase > 2) throw std::runtime_error("unknown phase");
+    s.phase = static_cast<ShearProgress::Phase>(phase);
+    s.phase_steps = j.at("phase_steps").get<int64_t>();
+    s.velocity = j.at("velocity_m_per_s").get<double>();
+    s.shear_start_time = j.at("shear_start_time_s").get<double>();
+    s.upper_start_x = j.at("upper_start_x_m").get<double>();
+    s.platen_start_z = j.at("platen_start_z_m").get<double>();
+    s.lower_length = j.at("lower_length_m").get<double>();
+    s.width = j.at("width_m").get<double>();
+    s.cracks_before = j.at("cracks_before").get<int64_t>();
+    s.rows_done = j.at("rows_done").get<int>();
+    for (const auto& r : j.at("rows")) s.rows.push_back(row_from(r.get<std::vector<double>>()));
+    if (static_cast<int>(s.rows.size()) != s.rows_done) throw std::runtime_error("rows missing");
+    return s;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(file.string() + ": corrupt checkpoint (" + e.what() + ")");
+  }
+}
+
+std::string curve_csv(const std::vector<ShearRow>& rows) {
+  std::string out = std::string(shear_curve_header) + "\n";
+  char line[512];
+  for (const ShearRow& r : rows) {
+    std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g,%.9g,%.9g,%ld,%ld,%ld,%ld,%ld,%ld,%ld\n",
+                  r.time, r.shear_displacement, r.normal_displacement, r.shear_stress,
+                  r.normal_stress, static_cast<long>(r.cracks_tension),
+                  static_cast<long>(r.cracks_shear), static_cast<long>(r.cracks_on_joint),
+                  static_cast<long>(r.joints_bonded), static_cast<long>(r.joints_sticking),
+                  static_cast<long>(r.joints_sliding), static_cast<long>(r.joints_open));
+    out += line;
+  }
+  return out;
+}
+
+json summary_json(const ShearSummary& s, const ShearRunOptions& o, const ShearProgress& p,
+                  double joint_area) {
+  return {{"normal_stress_pa", s.normal_stress},
+          {"normal_stiffness_pa_per_m", s.normal_stiffness},
+          {"peak_shear_stress_pa", s.peak_shear_stress},
+          {"peak_shear_displacement_m", s.peak_shear_displacement},
+          {"peak_normal_stress_pa", s.peak_normal_stress},
+          {"residual_shear_stress_pa", s.residual_shear_stress},
+          {"residual_normal_stress_pa", s.residual_normal_stress},
+          {"peak_dilation_angle_deg", s.peak_dilation_angle},
+          {"final_normal_displacement_m", s.final_normal_displacement},
+          {"peak_friction_angle_deg",
+           s.peak_normal_stress > 0.0
+               ? std::atan(s.peak_shear_stress / s.peak_normal_stress) * 180.0 / M_PI
+               : 0.0},
+          {"cracks",
+           {{"tension", s.cracks_tension},
+            {"shear", s.cracks_shear},
+            {"on_joint", s.cracks_on_joint},
+            {"off_joint", s.cracks_off_joint}}},
+          {"specimen", fs::absolute(o.specimen).string()},
+          {"joint_area_m2", joint_area},
+          {"box_length_m", p.lower_length},
+          {"box_width_m", p.width},
+          {"shear_displacement_m", o.test.shear_displacement},
+          {"velocity_m_per_s", p.velocity},
+          {"final_state", "final.vtp"},
+          {"frames", o.frames > 0 ? "frames.pvd" : ""}};
+}
+
+ShearSummary summary_from(const json& j, const fs::path& file) {
+  try {
+    ShearSummary s;
+    s.normal_stress = j.at("normal_stress_pa").get<double>();
+    s.normal_stiffness = j.at("normal_stiffness_pa_per_m").get<double>();
+    s.peak_shear_stress = j.at("peak_shear_stress_pa").get<double>();
+    s.peak_shear_displacement = j.at("peak_shear_displacement_m").get<double>();
+    s.peak_normal_stress = j.at("peak_normal_stress_pa").get<double>();
+    s.residual_shear_stress = j.at("residual_shear_stress_pa").get<double>();
+    s.residual_normal_stress = j.at("residual_normal_stress_pa").get<double>();
+    s.peak_dilation_angle = j.at("peak_dilation_angle_deg").get<double>();
+    s.final_normal_displacement = j.at("final_normal_displacement_m").get<double>();
+    const json& c = j.at("cracks");
+    s.cracks_tension = c.at("tension").get<int64_t>();
+    s.cracks_shear = c.at("shear").get<int64_t>();
+    s.cracks_on_joint = c.at("on_joint").get<int64_t>();
+    s.cracks_off_joint = c.at("off_joint").get<int64_t>();
+    return s;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(file.string() + ": corrupt summary (" + e.what() + ")");
+  }
+}
+
+// Area of the joint surface over the lower half's footprint (triangles by their centroids).
+double joint_area_of(const Model& m) {
+  if (!m.joint) return 0.0;
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  for (const Wall& w : m.walls) {
+    if (w.name == "lower x-") x0 = w.point.x();
+    if (w.name == "lower x+") x1 = w.point.x();
+    if (w.name == "lower y-") y0 = w.point.y();
+    if (w.name == "lower y+") y1 = w.point.y();
+  }
+  const TriangleMesh& s = m.joint->mesh;
+  double area = 0.0;
+  for (size_t t = 0; t < s.triangle_count(); ++t) {
+    const Vec3 c = (s.corner(t, 0) + s.corner(t, 1) + s.corner(t, 2)) / 3.0;
+    if (c.x() >= x0 && c.x() <= x1 && c.y() >= y0 && c.y() <= y1) area += s.area(t);
+  }
+  return area;
+}
+
+std::string duration(double seconds) {
+  char buf[64];
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = std::lround(seconds);
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, (s / 60) % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
+  return buf;
+}
+
+// Row index of each frame: frames + 1 of them, the first when shear begins.
+int frame_row(int f, int frames, int rows) {
+  return static_cast<int>(std::lround(static_cast<double>(f) * (rows - 1) / frames));
+}
+
+struct Budget {
+  int64_t left = 0; // steps before stopping; <= 0: no limit
+  bool limited() const { return left > 0; }
+};
+
+// One normal stress in its own directory. Returns false when stopped early.
+bool run_member(const fs::path& dir, const ShearRunOptions& o, Budget& budget, const ShearLog& log,
+                ShearSummary& out) {
+  const DirectShear& spec = o.test;
+  const fs::path summary_file = dir / "summary.json", cp_state = dir / "checkpoint.vtp",
+                 cp_progress = dir / "checkpoint.json";
+  if (fs::exists(summary_file)) {
+    out = summary_from(read_json(summary_file), summary_file);
+    return true;
+  }
+  Model m;
+  ShearProgress s;
+  const std::string tag = "sigma_n " + normal_stress_dir_name(spec.normal_stress) + ": ";
+  if (fs::exists(cp_progress)) {
+    s = progress_from(read_json(cp_progress), cp_progress);
+    m = load_model(cp_state);
+    if (log) log(tag + "resuming at step " + std::to_string(m.step));
+  } else {
+    m = load_model(o.specimen);
+    s = start_direct_shear(m, spec);
+    if (log) log(tag + "consolidating");
+  }
+
+  auto checkpoint = [&] {
+    save_model(cp_state, m);
+    write_json(cp_progress, progress_json(s));
+    write_file_atomic(dir / "curve.csv", curve_csv(s.rows));
+  };
+  auto write_frame = [&](int f) {
+    fs::create_directories(dir / "frames");
+    char name[64];
+    std::snprintf(name, sizeof name, "frames/frame_%04d.vtp", f);
+    save_model(dir / name, m);
+    std::vector<vtk::CollectionEntry> entries;
+    for (int k = 0; k <= f; ++k) {
+      std::snprintf(name, sizeof name, "frames/frame_%04d.vtp", k);
+      entries.push_back({s.rows[frame_row(k, o.frames, spec.rows)].time, name});
+    }
+    vtk::write_pvd(dir / "frames.pvd", entries);
+  };
+
+  ShearEvents ev;
+  auto last_print = Clock::now();
+  const auto began = Clock::now();
+  const double ds_began = s.rows.empty() ? 0.0 : s.rows.back().shear_displacement;
+  bool stopped = false;
+  ev.phase_change = [&](const std::string& what) {
+    if (log) log(tag + what);
+  };
+  ev.row = [&](const ShearRow&) {
+    if (o.frames <= 0) return;
+    const int index = s.rows_done - 1;
+    for (int f = 0; f <= o.frames; ++f)
+      if (frame_row(f, o.frames, spec.rows) == index) {
+        write_frame(f);
+        break;
+      }
+  };
+  ev.after_step = [&](const Model& model, const ShearProgress& p) {
+    if (o.checkpoint_every > 0 && model.step % o.checkpoint_every == 0 &&
+        p.phase != ShearProgress::Phase::done)
+      checkpoint();
+    if (log &&
+        std::chrono::duration<double>(Clock::now() - last_print).count() >= o.progress_seconds) {
+      last_print = Clock::now();
+      const ShearRow r = read_shear_box(model, p);
+      char line[256];
+      if (p.phase == ShearProgress::Phase::consolidate) {
+        std::snprintf(line, sizeof line, "consolidating: sigma_n %.3f / %.3f MPa, step %ld",
+                      r.normal_stress / 1e6, spec.normal_stress / 1e6,
+                      static_cast<long>(model.step));
+      } else {
+        const double elapsed = std::chrono::duration<double>(Clock::now() - began).count();
+        const double done = r.shear_displacement - ds_began;
+        const double eta =
+            done > 0 ? elapsed * (spec.shear_displacement - r.shear_displacement) / done : NAN;
+        std::snprintf(line, sizeof line,
+                      "shear %.3f / %.3f mm, tau %.3f MPa, sigma_n %.3f MPa, cracks %ld (on joint "
+                      "%ld), left %s",
+                      r.shear_displacement * 1e3, spec.shear_displacement * 1e3,
+                      r.shear_stress / 1e6, r.normal_stress / 1e6,
+                      static_cast<long>(r.cracks_tension + r.cracks_shear),
+                      static_cast<long>(r.cracks_on_joint), duration(eta).c_str());
+      }
+      log(tag + line);
+    }
+    if (budget.limited() && --budget.left == 0) {
+      stopped = true;
+      return false;
+    }
+    return true;
+  };
+  run_direct_shear(m, spec, s, ev);
+  if (stopped && s.phase != ShearProgress::Phase::done) {
+    checkpoint();
+    if (log) log(tag + "stopped at step " + std::to_string(m.step) + "; continue with --resume");
+    return false;
+  }
+  out = summarize_shear(s.rows, spec);
+  write_file_atomic(dir / "curve.csv", curve_csv(s.rows));
+  save_model(dir / "final.vtp", m);
+  write_json(summary_file, summary_json(out, o, s, joint_area_of(m)));
+  fs::remove(cp_state);
+  fs::remove(cp_progress);
+  return true;
+}
+
+std::string series_csv(const std::vector<ShearSummary>& list,
+                       const std::vector<std::string>& dirs) {
+  std::string out =
+      "normal_stress_pa,normal_stiffness_pa_per_m,peak_shear_stress_pa,peak_shear_displacement_m,"
+      "residual_shear_stress_pa,peak_dilation_angle_deg,cracks_tension,cracks_shear,"
+      "cracks_on_joint,run_dir\n";
+  char line[512];
+  for (size_t k = 0; k < list.size(); ++k) {
+    const ShearSummary& s = list[k];
+    std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%ld,%ld,%ld,%s\n",
+                  s.normal_stress, s.normal_stiffness, s.peak_shear_stress,
+                  s.peak_shear_displacement, s.residual_shear_stress, s.peak_dilation_angle,
+                  static_cast<long>(s.cracks_tension), static_cast<long>(s.cracks_shear),
+                  static_cast<long>(s.cracks_on_joint), dirs[k].c_str());
+    out += line;
+  }
+  return out;
+}
+
+ShearOutcome run_dir(const fs::path& dir, const ShearRunOptions& o, const ShearLog& log,
+                     int64_t stop_after) {
+  Budget budget{stop_after};
+  ShearOutcome outcome;
+  const bool series = o.normal_stresses.size() > 1;
+  std::vector<std::string> names;
+  for (double sn : o.normal_stresses) {
+    ShearRunOptions one = o;
+    one.test.normal_stress = sn;
+    one.normal_stresses = {sn};
+    const std::string name = series ? normal_stress_dir_name(sn) : ".";
+    const fs::path member = dir / name;
+    if (series && !fs::exists(member / "run.json")) {
+      fs::create_directories(member);
+      write_json(member / "run.json", options_json(one, false));
+    }
+    ShearSummary summary;
+    if (!run_member(member, one, budget, log, summary)) return outcome;
+    outcome.summaries.push_back(summary);
+    names.push_back(name);
+  }
+  if (series) write_file_atomic(dir / "series.csv", series_csv(outcome.summaries, names));
+  outcome.finished = true;
+  return outcome;
+}
+
+} // namespace
+
+std::string normal_stress_dir_name(double sigma_n) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%gMPa", sigma_n / 1e6);
+  return buf;
+}
+
+ShearOutcome run_shear(const ShearRunOptions& options, const fs::path& dir, const ShearLog& log,
+                       int64_t stop_after_steps) {
+  if (options.normal_stresses.empty()) throw std::invalid_argument("no normal stress given");
+  for (double sn : options.normal_stresses)
+    if (!(sn > 0.0) || !std::isfinite(sn))
+      throw std::invalid_argument("every normal stress must be positive");
+  for (size_t a = 0; a < options.normal_stresses.size(); ++a)
+    for (size_t b = 0; b < a; ++b)
+      if (normal_stress_dir_name(options.normal_stresses[a]) ==
+          normal_stress_dir_name(options.normal_stresses[b]))
+        throw std::invalid_argument("the normal stress " +
+                                    normal_stress_dir_name(options.normal_stresses[a]) +
+                                    " is given twice");
+  if (options.frames < 0) throw std::invalid_argument("--frames must not be negative");
+  if (options.frames > options.test.rows - 1)
+    throw std::invalid_argument("more frames than curve rows: raise --rows");
+  if (options.checkpoint_every < 0)
+    throw std::invalid_argument("--checkpoint-every must not be negative");
+  if (!fs::exists(options.specimen))
+    throw std::runtime_error(options.specimen.string() + ": no such file");
+  if (fs::exists(dir / "run.json"))
+    throw std::runtime_error(dir.string() + " holds a run already: continue it with --resume, or "
+                                            "choose another directory");
+  // Check the specimen and the parameters before anything is written.
+  {
+    Model m = load_model(options.specimen);
+    DirectShear t = options.test;
+    t.normal_stress = options.normal_stresses.front();
+    start_direct_shear(m, t);
+  }
+  fs::create_directories(dir);
+  write_json(dir / "run.json", options_json(options, options.normal_stresses.size() > 1));
+  return run_dir(dir, options, log, stop_after_steps);
+}
+
+ShearOutcome resume_shear(const fs::path& dir, const ShearLog& log, int64_t stop_after_steps) {
+  const fs::path file = dir / "run.json";
+  if (!fs::exists(file))
+    throw std::runtime_error(dir.string() + ": not a run directory (no run.json)");
+  const ShearRunOptions o = options_from(read_json(file), file);
+  return run_dir(dir, o, log, stop_after_steps);
+}
+
+} // namespace rj

@@ -1,0 +1,51 @@
+#pragma once
+// Direct shear tests as run directories: the curve, the summary, ParaView frames, checkpoints
+// to resume from, and series over several normal stresses. What rj-shear does, as a library.
+//
+// A run directory holds run.json (the options), curve.csv, summary.json, final.vtp (the state
+// at the end), frames/frame_NNNN.vtp with frames.pvd, and while running checkpoint.vtp and
+// checkpoint.json. A series directory holds run.json, one run directory per normal stress
+// (named by it, e.g. 5MPa/) and series.csv.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "procedure/direct_shear.hpp"
+
+namespace rj {
+
+struct ShearRunOptions {
+  std::filesystem::path specimen;      // a jointed box specimen state (rj-specimen --joint)
+  std::vector<double> normal_stresses; // Pa; more than one makes a series
+  DirectShear test;                    // its normal_stress is set from the list
+  int frames = 0;                      // ParaView frames over the shear (plus the first)
+  int64_t checkpoint_every = 0;        // steps between checkpoints; 0: none
+  double progress_seconds = 2.0;       // wall seconds between progress lines
+};
+
+using ShearLog = std::function<void(const std::string&)>;
+
+struct ShearOutcome {
+  bool finished = false;               // false: stopped early, resumable
+  std::vector<ShearSummary> summaries; // of the finished runs, in the order of the stresses
+};
+
+// Runs the test or series into dir (created; refused when it holds a run already). With
+// stop_after_steps > 0 it stops after that many steps, leaving a checkpoint (a batch job's
+// time limit, or a test of resuming).
+ShearOutcome run_shear(const ShearRunOptions& options, const std::filesystem::path& dir,
+                       const ShearLog& log = {}, int64_t stop_after_steps = 0);
+
+// Continues the run or series in dir from its checkpoints; finished runs are kept as they
+// are. The results equal those of the uninterrupted run.
+ShearOutcome resume_shear(const std::filesystem::path& dir, const ShearLog& log = {},
+                          int64_t stop_after_steps = 0);
+
+// The name of a series member's directory: the normal stress in MPa, e.g. "5MPa", "0.5MPa".
+std::string normal_stress_dir_name(double sigma_n);
+
+// The CSV header of curve.csv.
+extern const char* const shear_curve_header;
+
+} // namespace rj

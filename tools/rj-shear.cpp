@@ -1,0 +1,103 @@
+// rj-shear: numerical direct shear tests (CNL or CNS) of a jointed box specimen, one or a
+// series of normal stresses, into a run directory that ParaView and rj-post read.
+#include <cstdio>
+#include <omp.h>
+#include <sstream>
+
+#include "common/cli.hpp"
+#include "model/units.hpp"
+#include "run/shear_run.hpp"
+
+int main(int argc, char** argv) {
+  return rj::cli::run("rj-shear", [&] {
+    namespace po = rj::cli::po;
+    po::options_description opts("rj-shear options");
+    opts.add_options()("specimen", po::value<std::string>(),
+                       "jointed box specimen (rj-specimen --shape box --joint ...)")(
+        "normal-stress", po::value<std::string>(),
+        "initial normal stress sigma_n0 (stress), or a comma-separated list for a series, e.g. "
+        "1MPa,5MPa,10MPa")("normal-stiffness", po::value<std::string>()->default_value("0"),
+                           "CNS stiffness K (Pa/m, e.g. 1e12 or 1GPa/mm): sigma_n = sigma_n0 + "
+                           "K dn; 0 holds the normal stress constant (CNL)")(
+        "shear-displacement", po::value<std::string>()->default_value("5mm"),
+        "shear displacement of the upper half (length)")(
+        "velocity", po::value<std::string>(),
+        "velocity of the upper half (m/s, or e.g. 0.5m/s); default: 5e-5 x the smallest radius "
+        "per time step (quasi-static: halving it changes the peak by less than 2%)")(
+        "gap", po::value<std::string>(),
+        "gap between the box halves beyond the joint's height range (length); default: the mean "
+        "particle radius")("rows", po::value<int>()->default_value(400),
+                           "rows of curve.csv over the shear")(
+        "frames", po::value<int>()->default_value(0),
+        "ParaView frames over the shear (frames/*.vtp and frames.pvd), besides the first")(
+        "checkpoint-every", po::value<long>()->default_value(0),
+        "time steps between checkpoints that --resume continues from (0: none)")(
+        "stop-after", po::value<long>()->default_value(0),
+        "stop after this many time steps, leaving a checkpoint (e.g. a batch time limit); 0: "
+        "run to the end")("resume", po::value<std::string>(),
+                          "continue the run or series in this directory from its checkpoint")(
+        "threads", po::value<int>()->default_value(0), "OpenMP threads (0: default)")(
+        "output,o", po::value<std::string>(), "run directory (created)")("quiet,q",
+                                                                         "no progress on stderr");
+    po::positional_options_description pos;
+    pos.add("specimen", 1);
+    po::variables_map vm;
+    if (!rj::cli::parse(argc, argv, "rj-shear",
+                        "rj-shear SPECIMEN.vtp --normal-stress 5MPa[,10MPa...] "
+                        "[--normal-stiffness K] [--shear-displacement 5mm] [--velocity V] "
+                        "[--frames N] [--checkpoint-every N] -o RUN_DIR\n"
+                        "       rj-shear --resume RUN_DIR",
+                        opts, &pos, vm))
+      return 0;
+    const int threads = vm["threads"].as<int>();
+    if (threads < 0) throw std::invalid_argument("--threads must not be negative");
+    if (threads > 0) omp_set_num_threads(threads);
+    const long stop_after = vm["stop-after"].as<long>();
+    if (stop_after < 0) throw std::invalid_argument("--stop-after must not be negative");
+    const bool quiet = vm.count("quiet") > 0;
+    const rj::ShearLog log = [&](const std::string& s) {
+      if (!quiet) rj::cli::info("rj-shear", s);
+    };
+
+    rj::ShearOutcome outcome;
+    if (vm.count("resume")) {
+      if (vm.count("specimen") || vm.count("normal-stress") || vm.count("output"))
+        throw std::invalid_argument("--resume takes only the run directory (its options are kept "
+                                    "in run.json)");
+      outcome = rj::resume_shear(vm["resume"].as<std::string>(), log, stop_after);
+    } else {
+      if (!vm.count("specimen")) throw std::invalid_argument("no specimen file given");
+      if (!vm.count("normal-stress")) throw std::invalid_argument("--normal-stress is required");
+      if (!vm.count("output")) throw std::invalid_argument("-o RUN_DIR is required");
+      rj::ShearRunOptions o;
+      o.specimen = vm["specimen"].as<std::string>();
+      o.normal_stresses =
+          rj::parse_quantity_list(vm["normal-stress"].as<std::string>(), rj::Dimension::stress);
+      o.test.normal_stiffness = rj::cli::quantity(vm, "normal-stiffness", rj::Dimension::stiffness);
+      o.test.shear_displacement =
+          rj::cli::quantity(vm, "shear-displacement", rj::Dimension::length);
+      if (vm.count("velocity"))
+        o.test.velocity = rj::cli::quantity(vm, "velocity", rj::Dimension::velocity);
+      if (vm.count("gap")) o.test.gap = rj::cli::quantity(vm, "gap", rj::Dimension::length);
+      o.test.rows = vm["rows"].as<int>();
+      o.frames = vm["frames"].as<int>();
+      o.checkpoint_every = vm["checkpoint-every"].as<long>();
+      if (vm.count("velocity") && !(o.test.velocity > 0.0))
+        throw std::invalid_argument("--velocity must be positive");
+      if (vm.count("gap") && !(o.test.gap > 0.0))
+        throw std::invalid_argument("--gap must be positive");
+      if (o.test.rows < 2) throw std::invalid_argument("--rows must be at least 2");
+      outcome = rj::run_shear(o, vm["output"].as<std::string>(), log, stop_after);
+    }
+    if (!outcome.finished) return 75; // stopped with a checkpoint: resumable
+    std::printf("%-14s %-16s %-16s %-16s %-12s %-8s %-8s\n", "sigma_n_MPa", "peak_tau_MPa",
+                "peak_ds_mm", "residual_MPa", "dilation_deg", "cracks", "on_joint");
+    for (const rj::ShearSummary& s : outcome.summaries)
+      std::printf("%-14.4g %-16.4g %-16.4g %-16.4g %-12.2f %-8ld %-8ld\n", s.normal_stress / 1e6,
+                  s.peak_shear_stress / 1e6, s.peak_shear_displacement * 1e3,
+                  s.residual_shear_stress / 1e6, s.peak_dilation_angle,
+                  static_cast<long>(s.cracks_tension + s.cracks_shear),
+                  static_cast<long>(s.cracks_on_joint));
+    return 0;
+  });
+}
