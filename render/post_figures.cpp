@@ -95,6 +95,28 @@ ChartSpec dilation_curves_chart(const post::Analysis& a, const PostFigureOptions
   return spec;
 }
 
+ChartSpec crack_curves_chart(const post::Analysis& a, const PostFigureOptions& o) {
+  ChartSpec spec;
+  spec.title = "Cracks (broken bonds) against shear displacement";
+  spec.x_title = "shear displacement (mm)";
+  spec.y_title = "cracks, tension + shear";
+  spec.width = o.chart_width;
+  spec.height = o.chart_height;
+  spec.legend_corner = ChartSpec::Corner::top_left; // counts only grow
+  const std::vector<std::string> labels = run_labels(a);
+  for (size_t i = 0; i < a.runs.size(); ++i) {
+    ChartSeries s;
+    s.label = labels[i];
+    s.colour = run_colour(i);
+    for (const post::CurveSample& c : a.runs[i].curve) {
+      s.x.push_back(c.shear_displacement_m / kMm);
+      s.y.push_back(c.cracks_tension + c.cracks_shear);
+    }
+    spec.series.push_back(std::move(s));
+  }
+  return spec;
+}
+
 ChartSpec envelope_chart(const post::Analysis& a, const PostFigureOptions& o) {
   ChartSpec spec;
   spec.title = "Peak shear strength envelope";
@@ -228,6 +250,7 @@ std::vector<DrawnFigure> draw_post_figures(const post::Analysis& a, const PostFi
   chart(envelope_chart(a, o), "envelope", "envelope.png");
   chart(shear_curves_chart(a, o), "shear_curves", "shear_curves.png");
   chart(dilation_curves_chart(a, o), "dilation_curves", "dilation_curves.png");
+  chart(crack_curves_chart(a, o), "crack_curves", "crack_curves.png");
   const std::vector<std::string> labels = run_labels(a);
   for (size_t i = 0; i < a.runs.size(); ++i) {
     const post::Run& run = a.runs[i];

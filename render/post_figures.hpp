@@ -33,6 +33,7 @@ struct PostFigureOptions {
 // The chart specifications, in display units (mm, MPa), without drawing them.
 ChartSpec shear_curves_chart(const post::Analysis& analysis, const PostFigureOptions& options);
 ChartSpec dilation_curves_chart(const post::Analysis& analysis, const PostFigureOptions& options);
+ChartSpec crack_curves_chart(const post::Analysis& analysis, const PostFigureOptions& options);
 ChartSpec envelope_chart(const post::Analysis& analysis, const PostFigureOptions& options);
 
 // The legend label of each run: its normal stress ("5 MPa"), with the run's name when two runs
@@ -51,8 +52,9 @@ struct DrawnFigure {
 };
 
 // Draws every figure in memory (nothing is written, so bad input fails before any output):
-// the envelope, the two curve charts, and a damage map for each run with a final state.
-// Throws std::runtime_error naming the file when a final state cannot be read or drawn.
+// the envelope, the curve charts (shear stress, dilation, cracks), and a damage map for each run
+// with a final state. Throws std::runtime_error naming the file when a final state cannot be read
+// or drawn.
 std::vector<DrawnFigure> draw_post_figures(const post::Analysis& analysis,
                                            const PostFigureOptions& options,
                                            const std::function<void(const std::string&)>& warn);

@@ -183,6 +183,9 @@ TEST(PostChart, EnvelopeShowsPointsAndFits) {
   EXPECT_EQ(curves.series[2].colour, categorical(2));
   EXPECT_DOUBLE_EQ(curves.series[2].x[1], 1.0); // mm
   EXPECT_DOUBLE_EQ(curves.series[2].y[1], 10 * t40);
+  const ChartSpec cracks = crack_curves_chart(a, o);
+  ASSERT_EQ(cracks.series.size(), 3u);
+  EXPECT_EQ(cracks.series[0].label, "1 MPa");
   const ChartSpec dil = dilation_curves_chart(a, o);
   EXPECT_DOUBLE_EQ(dil.series[0].y[1], 1e-2); // mm
 }

@@ -122,8 +122,9 @@ TEST_F(PostTool, ReportCarriesFitsAndImages) {
   const std::string html = slurp(out / "report.html");
   const std::vector<std::string> images = html_images(html);
   const std::set<std::string> set(images.begin(), images.end());
-  EXPECT_EQ(set.size(), 4u);
-  for (const char* f : {"envelope.png", "shear_curves.png", "dilation_curves.png"})
+  EXPECT_EQ(set.size(), 5u);
+  for (const char* f :
+       {"envelope.png", "shear_curves.png", "dilation_curves.png", "crack_curves.png"})
     EXPECT_TRUE(set.count(f)) << f;
   bool damage = false;
   for (const std::string& src : images) {
@@ -190,7 +191,7 @@ TEST_F(PostTool, WithoutJcsBartonIsSkippedWithANote) {
               (3e6 - 0.8e6) / 3e6, 1e-12);
   const std::string html = slurp(dir / "out" / "report.html");
   EXPECT_NE(html.find("skipped: needs --jcs"), std::string::npos);
-  EXPECT_EQ(html_images(html).size(), 3u);
+  EXPECT_EQ(html_images(html).size(), 4u); // no final states: no damage maps
 }
 
 TEST_F(PostTool, BadInputGivesOneLineAndNoReport) {

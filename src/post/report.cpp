@@ -406,9 +406,10 @@ std::string report_html(const Analysis& a, const std::vector<Figure>& figures) {
   }
   h << "</table>\n";
 
-  h << "<h2>Shear and dilation curves</h2>\n";
+  h << "<h2>Shear, dilation and crack curves</h2>\n";
   figures_of("shear_curves");
   figures_of("dilation_curves");
+  figures_of("crack_curves");
 
   bool any_damage = false;
   for (const Figure& f : figures) any_damage = any_damage || f.kind == "damage";
