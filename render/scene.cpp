@@ -60,8 +60,9 @@ void Scene::validate() const {
       if (!(norm(n) > 0.0) || !std::isfinite(norm(n)))
         throw std::invalid_argument(what + ": zero or non-finite normal");
     if (d.segments < 3) throw std::invalid_argument(what + ": fewer than 3 segments per disc");
-    if (!(d.thickness >= 0.0) || !std::isfinite(d.thickness))
-      throw std::invalid_argument(what + ": bad thickness");
+    if (!(d.thickness >= 0.0) || !std::isfinite(d.thickness) || !(d.section_slab >= 0.0) ||
+        !std::isfinite(d.section_slab))
+      throw std::invalid_argument(what + ": bad thickness or section slab");
   }
   for (size_t k = 0; k < meshes.size(); ++k) {
     const Mesh& m = meshes[k];
@@ -170,6 +171,7 @@ Scene section(const Scene& scene, const Plane& plane) {
     Discs kept;
     kept.segments = d.segments;
     kept.thickness = d.thickness;
+    kept.section_slab = d.section_slab;
     for (size_t i = 0; i < d.centres.size(); ++i) {
       const double nl = norm(d.normals[i]);
       const double c = dot(d.normals[i], n) / nl;
@@ -177,7 +179,7 @@ Scene section(const Scene& scene, const Plane& plane) {
       // (plus half a cylinder's height times the cosine).
       const double reach =
           d.radii[i] * (std::sqrt(std::max(0.0, 1.0 - c * c)) + 0.5 * d.thickness * std::abs(c));
-      if (std::abs(distance(d.centres[i])) > reach) continue;
+      if (std::abs(distance(d.centres[i])) > std::max(reach, d.section_slab * d.radii[i])) continue;
       kept.centres.push_back(d.centres[i]);
       kept.normals.push_back(d.normals[i]);
       kept.radii.push_back(d.radii[i]);

@@ -35,6 +35,10 @@ struct Discs {
   // > 0: each disc is a short cylinder of height thickness x its radius, centred on the disc,
   // so that it stays visible edge-on (smooth-joint contacts in a section).
   double thickness = 0.0;
+  // > 0: in a section, a disc whose centre lies within section_slab x its radius of the plane
+  // is kept whole (not clipped) even where it does not reach the plane, so that a section
+  // shows the contacts or cracks of the slab of particles it cuts.
+  double section_slab = 0.0;
 };
 
 // Polygons (triangles or more vertices, convex) with one colour per polygon: the joint surface

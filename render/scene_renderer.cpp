@@ -255,7 +255,9 @@ void SceneRenderer::set_scene(const Scene& scene) {
   for (const Spheres& s : scene.spheres)
     if (!s.centres.empty()) next->geometry.push_back(sphere_actor(s));
   for (const Discs& d : scene.discs)
-    if (!d.centres.empty()) next->geometry.push_back(disc_actor(d, scene.clip));
+    if (!d.centres.empty())
+      next->geometry.push_back(
+          disc_actor(d, d.section_slab > 0.0 ? std::optional<Plane>() : scene.clip));
   for (const Mesh& m : scene.meshes)
     if (m.polygon_count() > 0)
       next->geometry.push_back(polygon_actor(m.points, m.offsets, m.connectivity, m.colours, m.lit,

@@ -253,6 +253,7 @@ Scene cracks_scene(const vtk::PolyData& state) {
   scene.frame = p.bounds();
   Discs discs;
   discs.segments = 16;
+  discs.section_slab = 2.0; // cracks between the particles the plane cuts
   for (const Crack& c : cracks) {
     if (!c.position.allFinite() || !(c.size > 0.0) || !std::isfinite(c.size)) continue;
     const bool has_normal = c.normal.allFinite() && c.normal.norm() > 0.0;
@@ -292,6 +293,8 @@ Scene joint_state_scene(const vtk::PolyData& state) {
   Discs discs;
   discs.segments = 16;
   discs.thickness = kJointDiscThickness;
+  // The contacts of the particles the plane cuts: within a particle diameter of it.
+  discs.section_slab = 2.0 / kJointDiscRadius;
   for (size_t k = 0; k < n; ++k) {
     const double a = ends[2 * k], b = ends[2 * k + 1];
     const double count = static_cast<double>(p.centres.size());
