@@ -267,3 +267,25 @@ TEST(RenderModel, NoCracksYetGivesAnEmptyFrameNotAnError) {
   // Only the scale bar and its label.
   EXPECT_LT(lit, W * H / 50);
 }
+
+TEST(RenderModel, SectionKeepsTheJointsOfTheParticlesItCuts) {
+  // The plane y = 0 lies 1 mm from the rows at y = -1 and +1 mm and 3 mm from the outer rows:
+  // the section keeps the 12 joints of the two inner rows (within a particle diameter), whole.
+  const rj::Model m = rj::test::joint_model();
+  const Scene scene = state_scene(rj::model_to_polydata(m), {"joint-state", std::nullopt});
+  const Scene cut = section(scene, section_plane(scene.bounds()));
+  ASSERT_EQ(cut.discs.size(), 1u);
+  EXPECT_EQ(cut.discs[0].centres.size(), 12u);
+  for (const Vec3& c : cut.discs[0].centres) EXPECT_NEAR(std::abs(c[1]), 1e-3, 1e-12);
+  const Drawn d = draw(m, "joint-state", View::section);
+  // Seen along +y the row at y = -1 mm is in front, uncut: the cylinder's side in its colour.
+  for (int i = 0; i < rj::test::kNx; ++i) {
+    const size_t k = static_cast<size_t>(rj::test::kNx + i); // joints of row j = 1
+    const Rgb c = d.at(rj::Vec3(grid_x(i), grid_y(1), 0.0));
+    const Rgb ref = joint_state_colour(static_cast<int>(rj::test::state_of_joint(k)));
+    const double s = (c.r + c.g + c.b) / double(ref.r + ref.g + ref.b);
+    EXPECT_GT(s, 0.3) << i;
+    EXPECT_LT(std::abs(c.r - s * ref.r) + std::abs(c.g - s * ref.g) + std::abs(c.b - s * ref.b), 20)
+        << i;
+  }
+}
