@@ -1,0 +1,270 @@
+// The smooth-joint contact model against its formulas, in the engine across a tilted joint,
+// and joint insertion into a bonded lattice.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "io/model_state.hpp"
+#include "joint/insert_joint.hpp"
+#include "joint/joint_surface.hpp"
+#include "model_fixtures.hpp"
+#include "procedure/bonding.hpp"
+#include "solve/cycle.hpp"
+#include "surface/synthetic.hpp"
+
+namespace rj {
+namespace {
+
+SmoothJointProperties joint_props() {
+  SmoothJointProperties p;
+  p.normal_stiffness = 4e13;
+  p.shear_stiffness = 1e13;
+  p.friction = 0.6;
+  p.dilation_angle = 0.0;
+  return p;
+}
+
+constexpr double area = 2e-7; // m2
+
+TEST(SmoothJoint, NormalForceIsStiffnessTimesAreaTimesOverlapAlongTheJointNormal) {
+  SmoothJoint sj;
+  sj.normal = Vec3(std::sin(0.3), 0.0, std::cos(0.3));
+  const Vec3 f = sj.update(1e-7, Vec3::Zero(), area, joint_props());
+  EXPECT_NEAR(sj.normal_force, 4e13 * area * 1e-7, 1e-12);
+  EXPECT_NEAR((f - sj.normal_force * sj.normal).norm(), 0.0, 1e-12);
+  EXPECT_EQ(sj.state, JointState::sticking);
+}
+
+TEST(SmoothJoint, ShearGrowsWithStiffnessThenSlipsAtFriction) {
+  const SmoothJointProperties p = joint_props();
+  SmoothJoint sj;
+  const double overlap = 1e-7, fn = p.normal_stiffness * area * overlap;
+  const Vec3 step(1e-9, 0.0, 0.0);
+  sj.update(overlap, step, area, p);
+  EXPECT_NEAR(sj.shear_force.x(), -p.shear_stiffness * area * 1e-9, 1e-15);
+  EXPECT_EQ(sj.state, JointState::sticking);
+  for (int k = 0; k < 300; ++k) sj.update(overlap, step, area, p); // 240 reach the limit
+  EXPECT_NEAR(sj.shear_force.norm(), p.friction * fn, 1e-12);
+  EXPECT_LT(sj.shear_force.x(), 0.0); // against the motion of j
+  EXPECT_EQ(sj.state, JointState::sliding);
+  EXPECT_NEAR(sj.normal_force, fn, 1e-12); // no dilation with psi = 0
+}
+
+TEST(SmoothJoint, DilationRaisesTheNormalForceBySlipTimesTanPsi) {
+  SmoothJointProperties p = joint_props();
+  p.dilation_angle = 10.0 * std::numbers::pi / 180.0;
+  SmoothJoint sj;
+  const double overlap = 1e-7, kn = p.normal_stiffness * area, ks = p.shear_stiffness * area;
+  const double limit = p.friction * kn * overlap;
+  // One large increment: trial |Fs| = ks s, slip (ks s - mu Fn)/ks.
+  const double s = 3.0 * limit / ks;
+  sj.update(overlap, Vec3(s, 0, 0), area, p);
+  const double slip = (ks * s - limit) / ks;
+  EXPECT_NEAR(sj.dilation, slip * std::tan(p.dilation_angle), 1e-18);
+  EXPECT_NEAR(sj.normal_force, kn * (overlap + slip * std::tan(p.dilation_angle)), 1e-9);
+  EXPECT_NEAR(sj.shear_force.norm(), limit, 1e-12);
+}
+
+TEST(SmoothJoint, OpensWithoutForceAndForgetsItsShearWhenPulledApart) {
+  SmoothJoint sj;
+  const SmoothJointProperties p = joint_props();
+  sj.update(1e-7, Vec3(1e-9, 0, 0), area, p);
+  ASSERT_GT(sj.shear_force.norm(), 0.0);
+  const Vec3 f = sj.update(-1e-9, Vec3::Zero(), area, p);
+  EXPECT_EQ(f.norm(), 0.0);
+  EXPECT_EQ(sj.shear_force.norm(), 0.0);
+  EXPECT_EQ(sj.state, JointState::open);
+}
+
+TEST(SmoothJoint, BondedCarriesTensionUntilItsStrengthThenBreaksInTension) {
+  SmoothJointProperties p = joint_props();
+  SmoothJoint sj;
+  sj.bonded = true;
+  sj.tensile_strength = 2e6;
+  sj.shear_strength = 1e7;
+  const double kn = p.normal_stiffness * area;
+  const double at_strength = 2e6 * area / kn; // opening that reaches sigma_c
+  sj.update(-0.99 * at_strength, Vec3::Zero(), area, p);
+  EXPECT_EQ(sj.state, JointState::bonded);
+  EXPECT_NEAR(sj.normal_force, -0.99 * 2e6 * area, 1e-9);
+  const Vec3 f = sj.update(-1.01 * at_strength, Vec3::Zero(), area, p);
+  EXPECT_FALSE(sj.bonded);
+  EXPECT_EQ(sj.broken, CrackMode::tension);
+  EXPECT_EQ(sj.state, JointState::open);
+  EXPECT_EQ(f.norm(), 0.0);
+}
+
+TEST(SmoothJoint, BondedBreaksInShearAtCohesionPlusFrictionTimesNormalStress) {
+  SmoothJointProperties p = joint_props();
+  SmoothJoint sj;
+  sj.bonded = true;
+  sj.tensile_strength = 1e7;
+  sj.shear_strength = 3e6;
+  const double overlap = 1e-7, kn = p.normal_stiffness * area, ks = p.shear_stiffness * area;
+  const double fn = kn * overlap;
+  const double strength = 3e6 * area + p.friction * fn; // N
+  const double s = 1e-10;
+  int steps = 0;
+  while (sj.bonded && steps < 100000) {
+    sj.update(overlap, Vec3(s, 0, 0), area, p);
+    ++steps;
+  }
+  ASSERT_FALSE(sj.bonded);
+  EXPECT_EQ(sj.broken, CrackMode::shear);
+  // It broke on the first step whose shear force reached the strength ...
+  EXPECT_NEAR(steps, std::ceil(strength / (ks * s)), 1.0);
+  // ... and then obeys the unbonded friction limit.
+  EXPECT_NEAR(sj.shear_force.norm(), p.friction * fn, 1e-9);
+  EXPECT_EQ(sj.state, JointState::sliding);
+}
+
+// Two spheres across a planar joint tilted 30 degrees about y: the centre line is vertical,
+// the joint normal is not. The force follows the joint, and no moment acts.
+TEST(SmoothJoint, InTheEngineTheForceFollowsTheJointNormalNotTheCentreLine) {
+  Material mat = test::stiff_rock();
+  mat.smooth_joint = joint_props();
+  mat.damping = 0.0;
+  const double r = 5e-4;
+  Model m = test::two_spheres(r, r, 2 * r - 1e-6, mat);
+  const double tilt = 30.0 * std::numbers::pi / 180.0;
+  TriangleMesh plane;
+  // A plane through the contact point, normal (sin t, 0, cos t).
+  const Vec3 n(std::sin(tilt), 0.0, std::cos(tilt)), c(0, 0, r);
+  const Vec3 u = Vec3::UnitY().cross(n).normalized(), v = n.cross(u);
+  for (int a = -1; a <= 1; a += 2)
+    for (int b = -1; b <= 1; b += 2) plane.vertices.push_back(c + 0.01 * (a * u + b * v));
+  plane.triangles = {{0, 2, 3}, {0, 3, 1}};
+  m.joint = std::make_shared<const JointSurface>(plane);
+  m.particles.side = {-1, 1};
+  const double d0 = m.joint->distance(m.particles.x[0]), d1 = m.joint->distance(m.particles.x[1]);
+  m.particles.joint_distance = {d0, d1};
+  m.auto_timestep = false;
+  m.dt = 1e-9;
+  // Push the upper sphere down by 1e-7 m relative to where the joint was inserted.
+  m.particles.x[1].z() -= 1e-7;
+  step(m);
+  ASSERT_EQ(m.smooth_joints.size(), 1u);
+  const SmoothJoint& sj = m.smooth_joints[0];
+  EXPECT_NEAR((sj.normal - n).norm(), 0.0, 1e-12);
+  const double overlap = 1e-7 * std::cos(tilt);
+  const double rb = mat.bond.radius_multiplier * r;
+  const double expected = mat.smooth_joint.normal_stiffness * std::numbers::pi * rb * rb * overlap;
+  EXPECT_NEAR(sj.normal_force, expected, 1e-9 * expected);
+  // The force on the upper particle is along +n; the motion follows it (no moment, no spin).
+  const Vec3 dir = m.particles.v[1].normalized();
+  EXPECT_NEAR((dir - n).norm(), 0.0, 1e-9);
+  EXPECT_EQ(m.particles.w[0].norm(), 0.0);
+  EXPECT_EQ(m.particles.w[1].norm(), 0.0);
+}
+
+// A bonded cubic lattice with a saw-tooth joint across it.
+Model jointed_lattice(int nx, int ny, int nz, double r) {
+  Material mat = test::stiff_rock();
+  mat.smooth_joint = joint_props();
+  Model m;
+  m.material = mat;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        m.particles.add(Vec3((2 * i + 1) * r, (2 * j + 1) * r, (2 * k + 1) * r), r, mat.density);
+  install_bonds(m, 0.01 * r);
+  return m;
+}
+
+TEST(JointInsertion, SidesFollowTheSurfaceAndEveryPairAcrossBecomesASmoothJoint) {
+  const double r = 5e-4;
+  Model m = jointed_lattice(12, 4, 8, r);
+  const size_t bonds_before = m.bonds.size();
+  SyntheticSpec saw;
+  saw.kind = SyntheticKind::sawtooth;
+  saw.length = 0.016;
+  saw.width = 0.006;
+  saw.resolution = 5e-4;
+  saw.wavelength = 0.004;
+  saw.angle = 20.0 * std::numbers::pi / 180.0;
+  const TriangleMesh surface = make_synthetic_surface(saw);
+  const JointReport rep = insert_joint(m, surface, JointInsertion{});
+  const Particles& p = m.particles;
+  for (size_t k = 0; k < p.size(); ++k) {
+    const double h = m.joint->locator.height_above(p.x[k]);
+    EXPECT_EQ(p.side[k], h >= 0.0 ? 1 : -1);
+    EXPECT_NEAR(p.joint_distance[k], m.joint->distance(p.x[k]), 0.0);
+  }
+  EXPECT_GT(rep.particles_above, 0u);
+  EXPECT_GT(rep.particles_below, 0u);
+  EXPECT_GT(rep.bonds_replaced, 0u);
+  EXPECT_EQ(m.bonds.size() + rep.bonds_replaced, bonds_before);
+  for (const ParallelBond& b : m.bonds) EXPECT_EQ(p.side[b.i], p.side[b.j]);
+  // Normals are those of the saw-tooth's two faces, oriented from i's side to j's.
+  const double s = std::sin(saw.angle), c = std::cos(saw.angle);
+  for (const SmoothJoint& sj : m.smooth_joints) {
+    const Vec3 up = p.side[sj.i] < p.side[sj.j] ? sj.normal : Vec3(-sj.normal);
+    EXPECT_NEAR(up.z(), c, 1e-9);
+    EXPECT_NEAR(std::abs(up.x()), s, 1e-9);
+  }
+  // After a step, every pair across the joint in the engine's list is a smooth joint.
+  m.auto_timestep = true;
+  step(m);
+  size_t across = 0;
+  for (const Pair& q : m.interactions.pairs) {
+    if (p.side[q.i] == p.side[q.j]) {
+      EXPECT_LT(q.joint, 0);
+      continue;
+    }
+    ++across;
+    ASSERT_GE(q.joint, 0);
+    EXPECT_LT(q.bond, 0);
+  }
+  EXPECT_GE(across, rep.smooth_joints);
+  // The footprint area: 16 mm x 6 mm of a surface inclined at 20 degrees.
+  EXPECT_NEAR(rep.joint_area_m2, 0.012 * 0.004 / c, 0.10 * 0.012 * 0.004 / c);
+}
+
+TEST(JointInsertion, RefusesASurfaceThatDoesNotCoverTheSpecimen) {
+  Model m = jointed_lattice(12, 4, 8, 5e-4);
+  SyntheticSpec plane;
+  plane.kind = SyntheticKind::planar;
+  plane.length = 0.008;
+  plane.width = 0.008;
+  plane.resolution = 1e-3;
+  try {
+    insert_joint(m, make_synthetic_surface(plane), JointInsertion{});
+    FAIL() << "a small surface was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("does not cover"), std::string::npos) << e.what();
+  }
+}
+
+TEST(JointInsertion, StateFilesCarryTheJointAndContinueBitForBit) {
+  Model m = jointed_lattice(8, 4, 8, 5e-4);
+  SyntheticSpec plane;
+  plane.kind = SyntheticKind::planar;
+  plane.length = 0.012;
+  plane.width = 0.006;
+  plane.resolution = 1e-3;
+  JointInsertion spec;
+  spec.bonded = true;
+  m.material.smooth_joint.tensile_strength = 1e6;
+  m.material.smooth_joint.shear_strength = 1e6;
+  insert_joint(m, make_synthetic_surface(plane), spec);
+  m.particles.v[3] = Vec3(0.01, 0.0, -0.02);
+  cycle(m, 20);
+  const auto path = std::filesystem::temp_directory_path() / "rj_joint_state.vtp";
+  save_model(path, m);
+  Model back = load_model(path);
+  std::filesystem::remove(path);
+  ASSERT_TRUE(back.joint);
+  EXPECT_EQ(back.joint->mesh.triangle_count(), m.joint->mesh.triangle_count());
+  ASSERT_EQ(back.smooth_joints.size(), m.smooth_joints.size());
+  cycle(m, 30);
+  cycle(back, 30);
+  for (size_t k = 0; k < m.particles.size(); ++k) ASSERT_EQ(m.particles.x[k], back.particles.x[k]);
+  for (size_t k = 0; k < m.smooth_joints.size(); ++k) {
+    EXPECT_EQ(m.smooth_joints[k].normal_force, back.smooth_joints[k].normal_force);
+    EXPECT_EQ(m.smooth_joints[k].shear_force, back.smooth_joints[k].shear_force);
+  }
+}
+
+} // namespace
+} // namespace rj
