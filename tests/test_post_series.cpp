@@ -199,3 +199,25 @@ TEST_F(PostSeries, SurfaceReport) {
   EXPECT_NE(error_of([&] { read_surface_report(dir / "bad.json"); }).find("missing key 'z2_x'"),
             std::string::npos);
 }
+
+TEST_F(PostSeries, NotesForImplausibleFits) {
+  // Peaks on τ = σn tan 25° with φb = 30°: i < 0 and a negative JRC, each with a note; a
+  // concave-up set of points gives a negative cohesion.
+  write_series(dir / "s", specs_for({1e6, 5e6, 10e6},
+                                    [](double sn) { return sn * std::tan(25 * M_PI / 180); }));
+  PostOptions o;
+  o.jcs_pa = 142.5e6;
+  o.basic_friction = 30 * M_PI / 180;
+  const Analysis a = analyse(read_inputs({dir / "s"}), o);
+  auto has = [&](const Analysis& an, const std::string& text) {
+    for (const std::string& n : an.notes)
+      if (n.find(text) != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(has(a, "Patton: i < 0"));
+  EXPECT_TRUE(has(a, "outside the criterion's 0-20"));
+  EXPECT_LT(a.barton->jrc, 0);
+  EXPECT_TRUE(has(a, "no --surface report"));
+  write_series(dir / "u", specs_for({1e6, 5e6, 10e6}, [](double sn) { return sn * sn / 10e6; }));
+  EXPECT_TRUE(has(analyse(read_inputs({dir / "u"}), {}), "negative cohesion"));
+}

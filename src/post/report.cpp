@@ -22,11 +22,11 @@ json finite_or_null(double v) {
   return std::isfinite(v) ? json(v) : json();
 }
 
-// Full precision for machine-read files.
+// 15 significant digits (what a double holds exactly in decimal) for machine-read files.
 std::string exact(double v) {
   if (!std::isfinite(v)) return "";
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
+  std::snprintf(buf, sizeof buf, "%.15g", v);
   return buf;
 }
 
@@ -125,9 +125,17 @@ Analysis analyse(std::vector<Run> runs, const PostOptions& options) {
   if (!options.basic_friction)
     a.notes.push_back("Patton: no --basic-friction, so i is not separated from phi_b + i");
 
-  if (options.jcs_pa && options.basic_friction)
+  if (a.mohr_coulomb.cohesion_pa < 0)
+    a.notes.push_back("Mohr-Coulomb: negative cohesion " + exact(a.mohr_coulomb.cohesion_pa) +
+                      " Pa (the points bend upwards)");
+  if (a.patton.asperity_angle && *a.patton.asperity_angle < 0)
+    a.notes.push_back("Patton: i < 0, the peaks lie below the basic friction line");
+  if (options.jcs_pa && options.basic_friction) {
     a.barton = fit_barton(a.points, *options.jcs_pa, *options.basic_friction);
-  else
+    if (a.barton->jrc < 0 || a.barton->jrc > 20)
+      a.notes.push_back("Barton: the fitted JRC " + exact(a.barton->jrc) +
+                        " lies outside the criterion's 0-20");
+  } else
     a.notes.push_back(std::string("Barton fit skipped: no ") +
                       (!options.jcs_pa && !options.basic_friction
                            ? "--jcs and no --basic-friction"
