@@ -292,4 +292,17 @@ TEST_F(ParaviewExport, RjRenderExportsCompanionsOfAStateAndARun) {
   EXPECT_EQ(entries[1].file, "state_000200.surface.vtp");
   EXPECT_EQ(read_with_vtk(dir / "pv2" / entries[1].file)->GetNumberOfPolys(), 12);
   EXPECT_TRUE(fs::exists(dir / "png" / "state_000200.png"));
+  // Companions beside the frames, with their collections in the run directory: the run's own
+  // .pvd is still the one rj-render takes for the directory.
+  const std::string beside = std::string(RJ_BIN_DIR) + "/rj-render " + dir.string() +
+                             " --export-paraview " + dir.string() + " 2>" + (dir / "err").string();
+  ASSERT_EQ(std::system(beside.c_str()), 0);
+  EXPECT_TRUE(fs::exists(dir / "run.joints.pvd"));
+  EXPECT_TRUE(fs::exists(dir / "state_000200.joints.vtp"));
+  const std::string again = std::string(RJ_BIN_DIR) + "/rj-render " + dir.string() + " -o " +
+                            (dir / "png2").string() + " --width 64 --height 48 2>" +
+                            (dir / "err").string();
+  ASSERT_EQ(std::system(again.c_str()), 0);
+  EXPECT_TRUE(fs::exists(dir / "png2" / "state_000100.png"));
+  EXPECT_FALSE(fs::exists(dir / "png2" / "state_000100.joints.png"));
 }

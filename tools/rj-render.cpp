@@ -92,9 +92,17 @@ rj::render::Image draw(rj::render::SceneRenderer& renderer, rj::render::Scene sc
 // The .pvd of a run: the file itself, or the only .pvd in a run directory.
 fs::path find_collection(const fs::path& input) {
   if (!fs::is_directory(input)) return input;
+  // The ParaView companions' collections (<run>.bonds.pvd, ...) are not the run's own.
+  auto companion = [](const fs::path& p) {
+    const std::string part = p.stem().extension().string();
+    for (const char* name : rj::paraview::kParts)
+      if (part == std::string(".") + name) return true;
+    return false;
+  };
   std::vector<fs::path> found;
   for (const auto& e : fs::directory_iterator(input))
-    if (e.is_regular_file() && e.path().extension() == ".pvd") found.push_back(e.path());
+    if (e.is_regular_file() && e.path().extension() == ".pvd" && !companion(e.path()))
+      found.push_back(e.path());
   if (found.size() != 1)
     throw std::runtime_error(input.string() +
                              ": expected one .pvd collection in the run directory, found " +
