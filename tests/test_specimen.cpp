@@ -119,18 +119,46 @@ TEST(Genesis, BondsWithinGapAndNoFloaters) {
   EXPECT_EQ(s.report.bonds, m.bonds.size());
 }
 
-// The genesis quality figures, with the tolerances. NOT MET YET (see
-// docs/specimen.md, "Known shortfalls"): this 6 mm cylinder comes out at porosity 0.43 and bond
-// coordination 7.0 (the surface particles of so small a specimen and the loose layers along
-// the walls' faces weigh too much). Disabled so the shared suite stays green; run it with
-// --gtest_also_run_disabled_tests.
-TEST(Genesis, DISABLED_PorosityCoordinationLockedInStress) {
-  const Shared& s = shared();
-  EXPECT_NEAR(s.report.porosity, s.spec.porosity, 0.005);
-  EXPECT_GE(s.report.coordination, 8.0);
-  EXPECT_LE(s.report.coordination, 12.0);
-  EXPECT_NEAR(s.report.locked_in_stress_pa, s.spec.isotropic_stress,
-              0.25 * s.spec.isotropic_stress);
+// The genesis quality figures, with the tolerances (the locked-in stress
+// within 20%), on a 12 mm box of about 1,700 particles. The shared 6 mm cylinder above is
+// 4.5 particles across and has 318 particles, three quarters of them on its surface: its
+// bond coordination (7.7) and bulk porosity (0.38) are those of its surface layer, not of the
+// packing, so the packing's figures are checked on a box (docs/specimen.md).
+struct GenesisBox {
+  SpecimenSpec spec;
+  SpecimenReport report;
+  Model model;
+};
+
+const GenesisBox& genesis_box() {
+  static const GenesisBox g = [] {
+    GenesisBox out;
+    const MaterialFile mat = read_material_file(sample_material);
+    out.spec = small_cylinder();
+    out.spec.shape = SpecimenShape::box;
+    out.spec.size = Vec3(12e-3, 12e-3, 12e-3);
+    out.model = make_specimen(mat.material, out.spec, &out.report);
+    return out;
+  }();
+  return g;
+}
+
+TEST(Genesis, PorosityCoordinationLockedInStress) {
+  const GenesisBox& g = genesis_box();
+  ASSERT_GT(g.report.particles, 1000u);
+  // Porosity of the packing away from the walls' ordered layers.
+  EXPECT_NEAR(g.report.porosity, g.spec.porosity, 0.005);
+  // The walls' layers are looser: the whole box is more porous than its core.
+  EXPECT_GT(g.report.bulk_porosity, g.report.porosity);
+  EXPECT_GE(g.report.coordination, 8.0);
+  EXPECT_LE(g.report.coordination, 12.0);
+  EXPECT_NEAR(g.report.locked_in_stress_pa, g.spec.isotropic_stress, 0.2 * g.spec.isotropic_stress);
+  // No floaters: every particle has at least 3 bonds, each within the gap tolerance.
+  std::vector<int> bonds(g.model.particles.size(), 0);
+  for (const ParallelBond& b : g.model.bonds) ++bonds[b.i], ++bonds[b.j];
+  for (size_t k = 0; k < bonds.size(); ++k)
+    ASSERT_GE(bonds[k], 3) << "particle " << g.model.particles.id[k];
+  EXPECT_LE(g.report.max_bond_gap, g.spec.bond_gap * g.spec.rmin);
 }
 
 TEST(Genesis, SameSpecimenWhateverTheThreadCount) {

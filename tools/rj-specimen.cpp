@@ -134,15 +134,16 @@ int main(int argc, char** argv) {
     std::snprintf(
         json, sizeof json,
         "{\"shape\": \"%s\", \"size_m\": [%.9g, %.9g, %.9g], \"rmin_m\": %.9g, \"ratio\": %.6g, "
-        "\"seed\": %lu, \"particles\": %zu, \"porosity\": %.6f, \"target_porosity\": %.6f, "
+        "\"seed\": %lu, \"particles\": %zu, \"porosity\": %.6f, \"bulk_porosity\": %.6f, "
+        "\"target_porosity\": %.6f, "
         "\"coordination\": %.4f, \"contact_coordination\": %.4f, \"bonds\": %zu, "
         "\"floaters_removed\": %zu, \"locked_in_stress_pa\": %.6g, "
         "\"target_isotropic_stress_pa\": %.6g, \"max_bond_gap_m\": %.6g, "
         "\"bond_gap_tolerance_m\": %.6g, \"steps\": %ld, \"genesis_s\": %.3f%s}\n",
         rj::shape_name(spec.shape), spec.size.x(), spec.size.y(), spec.size.z(), spec.rmin,
-        spec.ratio, static_cast<unsigned long>(spec.seed), r.particles, r.porosity, spec.porosity,
-        r.coordination, r.contact_coordination, r.bonds, r.floaters_removed, r.locked_in_stress_pa,
-        spec.isotropic_stress, r.max_bond_gap, spec.bond_gap * spec.rmin,
+        spec.ratio, static_cast<unsigned long>(spec.seed), r.particles, r.porosity, r.bulk_porosity,
+        spec.porosity, r.coordination, r.contact_coordination, r.bonds, r.floaters_removed,
+        r.locked_in_stress_pa, spec.isotropic_stress, r.max_bond_gap, spec.bond_gap * spec.rmin,
         static_cast<long>(r.steps), r.genesis_s, joint_json);
     rj::save_model(vm["output"].as<std::string>(), m);
     if (vm.count("summary"))

@@ -6,7 +6,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "detect/neighbor_pairs.hpp"
 #include "model/random.hpp"
 #include "solve/balance.hpp"
 #include "solve/cycle.hpp"
@@ -28,12 +27,114 @@ double mean_sphere_volume(double rmin, double rmax) {
   return 4.0 / 3.0 * std::numbers::pi * er3;
 }
 
+namespace {
+
+// Fraction of a sphere's volume whose coordinate along an axis lies in [lo, hi] (c the
+// centre's coordinate, r the radius).
+double slab_fraction(double c, double r, double lo, double hi) {
+  auto below = [r](double t) {
+    const double u = std::clamp(t / r, -1.0, 1.0);
+    return 0.25 * (2.0 + 3.0 * u - u * u * u);
+  };
+  return below(hi - c) - below(lo - c);
+}
+
+} // namespace
+
+double region_porosity(const Particles& p, const Vec3& lo, const Vec3& hi) {
+  const double volume = (hi - lo).prod();
+  if (!(volume > 0.0)) return 0.0;
+  double solid = 0.0;
+  for (size_t k = 0; k < p.size(); ++k) {
+    double f = 1.0;
+    for (int a = 0; a < 3 && f > 0.0; ++a) f *= slab_fraction(p.x[k][a], p.r[k], lo[a], hi[a]);
+    if (f > 0.0) solid += f * 4.0 / 3.0 * std::numbers::pi * p.r[k] * p.r[k] * p.r[k];
+  }
+  return 1.0 - solid / volume;
+}
+
+double region_contact_stress(const Model& m, const Vec3& lo, const Vec3& hi) {
+  const Particles& p = m.particles;
+  const double volume = (hi - lo).prod();
+  if (!(volume > 0.0)) return 0.0;
+  double sum = 0.0;
+  for (const Pair& pr : m.interactions.pairs) {
+    const Vec3 branch = p.x[pr.j] - p.x[pr.i];
+    const double d = branch.norm();
+    const double overlap = p.r[pr.i] + p.r[pr.j] - d;
+    if (overlap <= 0.0 || d <= 0.0) continue;
+    const Vec3 point = p.x[pr.i] + branch * ((p.r[pr.i] - 0.5 * overlap) / d);
+    if ((point.array() < lo.array()).any() || (point.array() > hi.array()).any()) continue;
+    sum += m.material.contact.normal_stiffness(p.r[pr.i], p.r[pr.j]) * overlap * d;
+  }
+  return sum / (3.0 * volume);
+}
+
+namespace {
+
+// Random positions without overlap at the placement radii (random sequential addition on a
+// grid of cells); a particle that finds no free place in its tries goes where it overlaps
+// least.
+void place_particles(Model& m, const std::vector<double>& radius, double scale, const Vec3& L,
+                     Random& rnd) {
+  const double rmax = *std::max_element(radius.begin(), radius.end()) * scale;
+  const double cell = 2.0 * rmax;
+  const std::array<int, 3> dims{std::max(1, static_cast<int>(L.x() / cell)),
+                                std::max(1, static_cast<int>(L.y() / cell)),
+                                std::max(1, static_cast<int>(L.z() / cell))};
+  std::vector<std::vector<uint32_t>> cells(static_cast<size_t>(dims[0]) * dims[1] * dims[2]);
+  auto coord = [&](double v, int a) {
+    return std::clamp(static_cast<int>(v / L[a] * dims[a]), 0, dims[a] - 1);
+  };
+  std::vector<Vec3> xs;
+  std::vector<double> rs;
+  xs.reserve(radius.size());
+  rs.reserve(radius.size());
+  for (double r0 : radius) {
+    const double r = scale * r0;
+    Vec3 best = Vec3::Zero();
+    double best_overlap = 1e300;
+    for (int attempt = 0; attempt < 60 && best_overlap > 0.0; ++attempt) {
+      const Vec3 x(rnd.uniform(r, L.x() - r), rnd.uniform(r, L.y() - r), rnd.uniform(r, L.z() - r));
+      double worst = 0.0;
+      const int cx = coord(x.x(), 0), cy = coord(x.y(), 1), cz = coord(x.z(), 2);
+      for (int iz = std::max(0, cz - 1); iz <= std::min(dims[2] - 1, cz + 1); ++iz)
+        for (int iy = std::max(0, cy - 1); iy <= std::min(dims[1] - 1, cy + 1); ++iy)
+          for (int ix = std::max(0, cx - 1); ix <= std::min(dims[0] - 1, cx + 1); ++ix)
+            for (uint32_t q : cells[(static_cast<size_t>(iz) * dims[1] + iy) * dims[0] + ix])
+              worst = std::max(worst, r + rs[q] - (xs[q] - x).norm());
+      if (worst < best_overlap) best_overlap = worst, best = x;
+    }
+    cells[(static_cast<size_t>(coord(best.z(), 2)) * dims[1] + coord(best.y(), 1)) * dims[0] +
+          coord(best.x(), 0)]
+        .push_back(static_cast<uint32_t>(xs.size()));
+    xs.push_back(best);
+    rs.push_back(r);
+  }
+  for (size_t k = 0; k < xs.size(); ++k) m.particles.add(xs[k], rs[k], m.material.density);
+}
+
+// Touching ball-ball contacts per particle (each contact counts at both ends).
+double touching_per_particle(const Model& m) {
+  const Particles& p = m.particles;
+  size_t n = 0;
+  for (const Pair& pr : m.interactions.pairs) {
+    const double reach = p.r[pr.i] + p.r[pr.j];
+    n += (p.x[pr.j] - p.x[pr.i]).squaredNorm() < reach * reach ? 1 : 0;
+  }
+  return p.size() ? 2.0 * static_cast<double>(n) / static_cast<double>(p.size()) : 0.0;
+}
+
+} // namespace
+
 Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* report,
                const Progress& progress) {
   if (!(spec.rmin > 0.0) || !(spec.ratio >= 1.0))
     throw std::invalid_argument("packing: rmin must be positive and the radius ratio at least 1");
   if (!(spec.porosity > 0.2 && spec.porosity < 0.9))
     throw std::invalid_argument("packing: porosity must lie between 0.2 and 0.9");
+  if (!(spec.initial_scale > 0.0 && spec.initial_scale <= 1.0))
+    throw std::invalid_argument("packing: the initial radius scale must lie in (0, 1]");
   const double rmax = spec.rmin * spec.ratio;
   if (spec.size.minCoeff() < 4.0 * rmax)
     throw std::invalid_argument("packing: the box must be at least 4 largest radii across");
@@ -43,7 +144,7 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
   m.material.contact.friction = 0.0; // frictionless while packing, as in PFC genesis
   m.seed = spec.seed;
   m.skin = 0.2 * spec.rmin;
-  Vec3 L = spec.size;
+  const Vec3 L = spec.size;
   m.walls.push_back(Wall::plane("x-", Vec3(0, 0, 0), Vec3::UnitX()));
   m.walls.push_back(Wall::plane("x+", Vec3(L.x(), 0, 0), -Vec3::UnitX()));
   m.walls.push_back(Wall::plane("y-", Vec3(0, 0, 0), Vec3::UnitY()));
@@ -56,7 +157,7 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
 
   // Draw final radii until their volume fills the solid fraction of the box.
   Random rnd(mix64(spec.seed));
-  const double box_volume = L.x() * L.y() * L.z();
+  const double box_volume = L.prod();
   const double solid_target = (1.0 - spec.porosity) * box_volume;
   std::vector<double> radius;
   double solid = 0.0;
@@ -65,96 +166,163 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
     radius.push_back(r);
     solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
   }
-  for (double r : radius) {
-    const double s = spec.initial_scale * r;
-    const Vec3 x(rnd.uniform(s, L.x() - s), rnd.uniform(s, L.y() - s), rnd.uniform(s, L.z() - s));
-    m.particles.add(x, s, material.density);
-  }
+  place_particles(m, radius, spec.initial_scale, L, rnd);
   if (progress) {
     std::ostringstream msg;
     msg << "packing " << radius.size() << " particles in a " << L.x() << " x " << L.y() << " x "
-        << L.z() << " m box to porosity " << spec.porosity;
+        << L.z() << " m box";
     progress(msg.str());
   }
 
-  // Radius expansion in stages; masses follow the radii.
   Particles& p = m.particles;
-  for (int stage = 1; stage <= spec.expansion_stages; ++stage) {
-    const double scale =
-        spec.initial_scale + (1.0 - spec.initial_scale) * stage / spec.expansion_stages;
-    for (size_t k = 0; k < p.size(); ++k) {
-      // Radii are drawn in id order; particles may have been reordered since.
-      p.r[k] = scale * radius[p.id[k]];
-      p.set_density(k, material.density);
-      p.v[k] *= 0.5; // take out part of the kinetic energy each expansion injects
-    }
-    invalidate_neighbors(m);
-    cycle(m, spec.steps_per_stage);
-  }
-  // Locked-in stress: the expansion leaves the packing jammed, mostly far above the requested
-  // isotropic stress. The walls, servo-controlled, then back off until each carries the
-  // requested stress in equilibrium; shrinking the radii instead does not converge, since
-  // near jamming the stress changes by orders of magnitude with a relative radius change of
-  // 1e-5 and the frictionless packing creeps between rounds.
-  int64_t settle = 0;
-  double ratio = 1.0;
+  // The core, where the walls' ordered layers do not reach: stress and porosity are measured
+  // there.
+  const Vec3 core_lo = Vec3::Constant(2.0 * rmax), core_hi = L - Vec3::Constant(2.0 * rmax);
   const double target = spec.isotropic_stress;
-  auto relax = [&](int64_t most) {
-    for (int64_t s = 0; s < most && settle < spec.max_settle_steps; s += 50) {
-      cycle(m, 50);
-      settle += 50;
-      ratio = unbalanced_force_ratio(m);
-      if (ratio < spec.equilibrium_ratio) break;
+  int64_t steps = 0;
+  double scale = spec.initial_scale; // radii = scale x drawn radii
+  double scale_at_build = scale;     // at the last neighbour-list build
+  int64_t build_seen = m.last_build_step;
+  auto set_scale = [&](double s) {
+    for (size_t k = 0; k < p.size(); ++k) {
+      // Radii are drawn in id order; particles are reordered at neighbour builds.
+      p.r[k] = s * radius[p.id[k]];
+      p.set_density(k, material.density);
     }
+    scale = s;
+    // The lists hold pairs closer than the skin at the last build; grown radii use up part
+    // of it, so rebuild before growth plus motion could reach an unlisted pair.
+    double moved = 0.0;
+    for (size_t k = 0; k < p.size(); ++k) moved = std::max(moved, (p.x[k] - p.x_ref[k]).norm());
+    if (2.0 * moved + 2.0 * std::max(0.0, scale - scale_at_build) * rmax > 0.6 * m.skin)
+      invalidate_neighbors(m);
   };
-  auto update_areas = [&] {
-    const Vec3 e(m.walls[1].point.x() - m.walls[0].point.x(),
-                 m.walls[3].point.y() - m.walls[2].point.y(),
-                 m.walls[5].point.z() - m.walls[4].point.z());
-    m.walls[0].area = m.walls[1].area = e.y() * e.z();
-    m.walls[2].area = m.walls[3].area = e.x() * e.z();
-    m.walls[4].area = m.walls[5].area = e.x() * e.y();
+  auto run = [&](int64_t n) {
+    cycle(m, n);
+    steps += n;
+    if (m.last_build_step != build_seen) build_seen = m.last_build_step, scale_at_build = scale;
   };
-  // The walls, servo-controlled, then carry the requested stress: the jammed packing relaxes
-  // to it without the radii changing again.
+
+  // Radius growth with fixed walls, in stages of equal porosity decrements (each stage's
+  // uniform multiplier from the current and the stage's box porosity), to a box porosity
+  // below the jamming one: the packing ends overcompressed and the scaling below relaxes it.
   double stress = 0.0;
-  relax(spec.steps_per_stage * 2);
-  // A gentle servo: the packing's response lags the walls by a wave crossing; a faster one
-  // overshoots into oscillation.
-  const double relaxation = 0.02;
-  for (Wall& w : m.walls) {
-    w.servo.active = true;
-    w.servo.target_stress = target;
-    w.servo.relaxation = relaxation;
-    w.servo.max_speed = 0.02 * spec.rmin / m.dt;
+  const double n_start = 1.0 - (1.0 - spec.porosity) * std::pow(spec.initial_scale, 3);
+  const double n_end = spec.porosity - spec.overcompression;
+  for (int stage = 1; stage <= spec.expansion_stages; ++stage) {
+    const double n_stage = n_start + (n_end - n_start) * stage / spec.expansion_stages;
+    const double n_now = 1.0 - (1.0 - spec.porosity) * std::pow(scale, 3);
+    set_scale(scale * std::cbrt((1.0 - n_stage) / (1.0 - n_now)));
+    run(spec.steps_per_stage);
+    // Past jamming: a frictionless packing is isostatic at 6 contacts per particle.
+    if (touching_per_particle(m) > spec.jammed_contacts) break;
   }
-  while (settle < spec.max_settle_steps) {
-    relax(200);
-    update_areas();
-    stress = mean_wall_stress(m);
-    bool each = true;
-    for (const Wall& w : m.walls)
-      each = each && std::abs(w.normal_stress() - target) <= spec.stress_tolerance * target;
-    if (each && ratio < spec.equilibrium_ratio) break;
-  }
-  for (Wall& w : m.walls) w.servo.active = false, w.velocity.setZero();
-  L = Vec3(m.walls[1].point.x() - m.walls[0].point.x(), m.walls[3].point.y() - m.walls[2].point.y(),
-           m.walls[5].point.z() - m.walls[4].point.z());
-  // The box now spans [origin, origin + L].
-  const Vec3 origin(m.walls[0].point.x(), m.walls[2].point.y(), m.walls[4].point.z());
-  for (Vec3& x : p.x) x -= origin;
-  for (Wall& w : m.walls) w.point -= origin;
-  if (report) report->box = L;
-  const Vec3 box = L;
+  stress = region_contact_stress(m, core_lo, core_hi);
   if (progress) {
     std::ostringstream msg;
-    msg << "settled after " << settle << " steps: wall stress " << stress << " Pa (target "
-        << target << "), unbalanced force ratio " << ratio;
+    msg << "radii grown to " << scale << " of the drawn ones in " << steps << " steps; core stress "
+        << stress << " Pa";
     progress(msg.str());
   }
 
-  // Floaters carry no load: remove them.
-  const std::vector<int> counts = contact_counts(m, false);
+  // Radius scaling to the isotropic stress, in two parts. First, from the overcompressed
+  // packing, rounds of a few hundred steps, each ended by a uniform radius multiplier from a
+  // secant on the last two rounds' core stresses (about linear in the scale). Then, within a
+  // decade of the requested stress, where a frictionless packing creeps (its stress relaxes
+  // at a fixed scale as it rearranges), a small correction every 50 steps with the gain of
+  // the affine stiffness of the contacts (an upper bound of the packing's, so it cannot
+  // overshoot), until the stress has stayed within the tolerance for 300 steps.
+  double ratio = 1.0;
+  // Mean core stress and its affine derivative with respect to ln(scale).
+  auto affine_stiffness = [&] {
+    double sum = 0.0;
+    for (const Pair& pr : m.interactions.pairs) {
+      const Vec3 branch = p.x[pr.j] - p.x[pr.i];
+      const double d = branch.norm();
+      const double overlap = p.r[pr.i] + p.r[pr.j] - d;
+      if (overlap <= 0.0) continue;
+      const Vec3 point = p.x[pr.i] + branch * ((p.r[pr.i] - 0.5 * overlap) / d);
+      if ((point.array() < core_lo.array()).any() || (point.array() > core_hi.array()).any())
+        continue;
+      sum += m.material.contact.normal_stiffness(p.r[pr.i], p.r[pr.j]) * d * d;
+    }
+    return sum / (3.0 * (core_hi - core_lo).prod());
+  };
+  int rounds = 0;
+  const int64_t settle_start = steps;
+  double prev_s = 0.0, prev_p = -1.0;
+  while (steps - settle_start < spec.max_settle_steps / 2) {
+    double last = -1.0;
+    for (int64_t k = 0; k < spec.steps_per_round; k += 100) {
+      run(100);
+      stress = region_contact_stress(m, core_lo, core_hi);
+      if (k >= 100 && std::abs(stress - last) < 0.02 * stress) break;
+      last = stress;
+    }
+    ++rounds;
+    if (progress) {
+      std::ostringstream msg;
+      msg << "radius scale " << scale << ": core stress " << stress << " Pa";
+      progress(msg.str());
+    }
+    if (stress < 10.0 * target) break;
+    const double stiff = affine_stiffness() + stress;
+    double next = scale * (1.0 + (target - stress) / stiff); // affine: too small a step
+    if (prev_p > stress && scale < prev_s)
+      next = scale + (target - stress) * (scale - prev_s) / (stress - prev_p);
+    next = std::clamp(next, 0.97 * scale, scale);
+    prev_s = scale, prev_p = stress;
+    set_scale(next);
+  }
+  int within = 0;
+  double integral = 0.0;
+  while (steps - settle_start < spec.max_settle_steps) {
+    run(50);
+    stress = region_contact_stress(m, core_lo, core_hi);
+    within = std::abs(stress - target) <= spec.stress_tolerance * target ? within + 50 : 0;
+    if (within >= 300) break;
+    // Proportional-integral: the integral term keeps pace with the creep.
+    integral = std::clamp(integral + 0.25 * (target - stress), -10.0 * target, 10.0 * target);
+    const double stiff = affine_stiffness() + stress;
+    const double factor = stiff > 0.0 ? (0.5 * (target - stress) + integral) / stiff : 1e-4;
+    set_scale(scale * (1.0 + std::clamp(factor, -2e-3, 2e-3)));
+  }
+  ratio = unbalanced_force_ratio(m);
+  if (progress) {
+    std::ostringstream msg;
+    msg << "radius scale " << scale << ": core stress " << stress << " Pa, unbalanced ratio "
+        << ratio;
+    progress(msg.str());
+  }
+
+  const double wall_stress = mean_wall_stress(m);
+  // Scale the whole geometry back so the radii are the drawn ones: overlaps and stiffnesses
+  // scale with the lengths, so forces go with the square of the lengths and the stresses stay.
+  const double back = 1.0 / scale;
+  for (size_t k = 0; k < p.size(); ++k) {
+    p.x[k] *= back;
+    p.r[k] = radius[p.id[k]];
+    p.set_density(k, material.density);
+  }
+  for (Wall& w : m.walls) w.point *= back;
+  const Vec3 box = L * back;
+  m.walls[0].area = m.walls[1].area = box.y() * box.z();
+  m.walls[2].area = m.walls[3].area = box.x() * box.z();
+  m.walls[4].area = m.walls[5].area = box.x() * box.y();
+  if (report) report->box = box;
+  const Vec3 core_lo_final = core_lo * back, core_hi_final = core_hi * back;
+
+  const double porosity_before = region_porosity(p, core_lo_final, core_hi_final);
+  // Floaters carry no load: remove them (those with fewer than min_contacts neighbours
+  // closer than floater_gap, walls included).
+  rebuild_neighbors(m, true);
+  std::vector<int> counts(p.size(), 0);
+  for (const Pair& pr : m.interactions.pairs)
+    if ((p.x[pr.j] - p.x[pr.i]).norm() < p.r[pr.i] + p.r[pr.j] + spec.floater_gap)
+      ++counts[pr.i], ++counts[pr.j];
+  for (const Wall& w : m.walls)
+    for (size_t k = 0; k < p.size(); ++k)
+      if (w.distance(p.x[k]) < p.r[k] + spec.floater_gap) ++counts[k];
   std::vector<bool> keep(p.size());
   size_t removed = 0;
   for (size_t k = 0; k < p.size(); ++k) {
@@ -172,18 +340,29 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
   m.time = 0.0;
   m.step = 0;
   m.last_build_step = 0;
+  if (progress) {
+    std::ostringstream msg;
+    msg << "settled in " << rounds << " radius scalings, " << steps << " steps: core stress "
+        << stress << " Pa (target " << target << "), core porosity " << porosity_before << " ("
+        << region_porosity(p, core_lo_final, core_hi_final) << " after removing floaters), "
+        << removed << " floaters removed";
+    progress(msg.str());
+  }
 
   if (report) {
     report->particles = p.size();
     report->floaters_removed = removed;
-    report->porosity = 1.0 - solid_volume(p) / (box.x() * box.y() * box.z());
+    report->porosity = region_porosity(p, core_lo_final, core_hi_final);
+    report->box_porosity = 1.0 - solid_volume(p) / box.prod();
     const std::vector<int> c = contact_counts(m, false);
     double sum = 0;
     for (int v : c) sum += v;
     report->contact_coordination = p.size() ? sum / static_cast<double>(p.size()) : 0.0;
-    report->steps = static_cast<int64_t>(spec.expansion_stages) * spec.steps_per_stage + settle;
+    report->steps = steps;
+    report->scaling_rounds = rounds;
     report->unbalanced_ratio = ratio;
-    report->isotropic_stress = mean_wall_stress(m);
+    report->isotropic_stress = region_contact_stress(m, core_lo_final, core_hi_final);
+    report->wall_stress = wall_stress;
   }
   return m;
 }

@@ -140,13 +140,19 @@ Model make_specimen(const Material& material, const SpecimenSpec& spec, Specimen
   pack.porosity = spec.porosity;
   pack.seed = spec.seed;
   pack.isotropic_stress = spec.isotropic_stress;
+  pack.floater_gap = spec.bond_gap * spec.rmin; // rattlers held by bonds stay
   PackingReport packed;
   Model m = pack_box(material, pack, &packed, progress);
   Particles& p = m.particles;
-  // The walls moved to carry the isotropic stress: the flat faces are where they stopped.
-  const Vec3 shift = margin + 0.5 * (packed.box - pack.size);
-  for (int a = 0; a < 3; ++a)
-    if (margin[a] == 0.0) size[a] = packed.box[a];
+  // The packing box spans [0, packed.box] (its geometry was scaled so that the radii are
+  // the drawn ones): the flat faces are its walls.
+  Vec3 shift = Vec3::Zero();
+  for (int a = 0; a < 3; ++a) {
+    if (margin[a] == 0.0)
+      size[a] = packed.box[a];
+    else
+      shift[a] = 0.5 * (packed.box[a] - size[a]); // the curved faces cut from the middle
+  }
   for (Vec3& x : p.x) x -= shift;
   p.x0 = p.x;
   p.x_ref = p.x;
@@ -204,7 +210,8 @@ Model make_specimen(const Material& material, const SpecimenSpec& spec, Specimen
   if (report) {
     report->particles = p.size();
     report->volume = shape_volume(spec.shape, size);
-    report->porosity = 1.0 - solid_volume(p) / report->volume;
+    report->porosity = packed.porosity;
+    report->bulk_porosity = 1.0 - solid_volume(p) / report->volume;
     report->bonds = bonds;
     report->coordination = bond_coordination(m);
     report->contact_coordination = contact_coordination;

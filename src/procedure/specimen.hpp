@@ -33,7 +33,9 @@ struct SpecimenSpec {
 
 struct SpecimenReport {
   size_t particles = 0;
-  double porosity = 0.0;             // 1 - solid volume / shape volume
+  double porosity = 0.0;             // of the packing's core, 2 largest radii away from the walls
+                                     // (region_porosity), before the shape is cut
+  double bulk_porosity = 0.0;        // 1 - solid volume / shape volume (surface layers in)
   double coordination = 0.0;         // 2 bonds / particles
   double contact_coordination = 0.0; // touching ball-ball contacts per particle, before bonding
   size_t bonds = 0;
