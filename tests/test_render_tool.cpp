@@ -353,6 +353,14 @@ TEST_F(RenderTool, BadInputGivesOneErrorLineAndNoImage) {
       {state.string(), 2},
       {state.string() + " -o " + (dir / "no_dir" / "x.png").string(), 1},
       {state.string() + " -o " + png.string() + " --with " + (dir / "nothing.vtp").string(), 1},
+      // Model colourings of a file without the model's field arrays.
+      {state.string() + " -o " + png.string() + " --color joint-state", 1},
+      {state.string() + " -o " + png.string() + " --color cracks", 1},
+      {state.string() + " -o " + png.string() + " --color joint-damage", 1},
+      {state.string() + " -o " + png.string() + " --color damage", 1},
+      {state.string() + " -o " + png.string() + " --color cracks --damage-band=-1", 1},
+      // Not a model state: nothing to export.
+      {state.string() + " --export-paraview " + (dir / "pv").string(), 1},
   };
   // The runs are independent; starting them together keeps the test quick.
   std::vector<std::future<ToolRun>> runs;

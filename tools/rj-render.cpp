@@ -113,6 +113,7 @@ fs::path find_collection(const fs::path& input) {
 // ParaView companions of one state (see io/paraview_export.hpp) in dir, named after the state.
 fs::path export_state(const fs::path& state, const fs::path& dir, const Settings& settings) {
   const rj::Model model = rj::load_model(state);
+  fs::create_directories(dir); // only once there is something to write
   const fs::path stem = dir / state.stem();
   rj::paraview::write_companions(stem, model, settings.colouring.damage_band_m);
   return stem;
@@ -134,7 +135,6 @@ int render_sequence(const fs::path& input, const fs::path& out_dir, Settings set
   const std::vector<rj::vtk::CollectionEntry> entries = rj::vtk::read_pvd(pvd);
   if (entries.empty()) throw std::runtime_error(pvd.string() + ": the collection has no frames");
   if (!export_dir.empty()) {
-    fs::create_directories(export_dir);
     export_sequence(pvd, entries, export_dir, settings);
     if (out_dir.empty()) return 0;
   }
@@ -266,7 +266,6 @@ int body(int argc, char** argv) {
   if (fs::is_directory(input) || input.extension() == ".pvd")
     return render_sequence(input, output, settings, export_dir);
   if (!export_dir.empty()) {
-    fs::create_directories(export_dir);
     const fs::path stem = export_state(input, export_dir, settings);
     rj::cli::info(kTool, "ParaView companions written as " + stem.string() + ".*.vtp");
     if (output.empty()) return 0;
