@@ -121,16 +121,43 @@ TEST(SmoothJoint, BondedBreaksInShearAtCohesionPlusFrictionTimesNormalStress) {
 
 // Two spheres across a planar joint tilted 30 degrees about y: the centre line is vertical,
 // the joint normal is not. The force follows the joint, and no moment acts.
+TEST(SmoothJoint, InTheEngineTheAreaGrowsOverATenthOfTheRadiusOfOverlap) {
+  Material mat = test::stiff_rock();
+  mat.smooth_joint = joint_props();
+  const double r = 5e-4;
+  for (double overlap_fraction : {0.02, 0.05, 0.2}) {
+    Model m = test::two_spheres(r, r, 2 * r - overlap_fraction * r, mat);
+    SyntheticSpec plane;
+    plane.kind = SyntheticKind::planar;
+    plane.length = plane.width = 0.01;
+    plane.resolution = 1e-3;
+    TriangleMesh s = make_synthetic_surface(plane);
+    for (Vec3& v : s.vertices) v.z() = r - 0.5 * overlap_fraction * r;
+    m.joint = std::make_shared<const JointSurface>(s);
+    m.particles.side = {-1, 1};
+    m.particles.joint_distance = {m.joint->distance(m.particles.x[0]),
+                                  m.joint->distance(m.particles.x[1])};
+    m.auto_timestep = false;
+    m.dt = 1e-9;
+    m.particles.x[1].z() -= 1e-7; // closes the joint by 0.1 um
+    step(m);
+    const double full = mat.smooth_joint.normal_stiffness * std::numbers::pi * r * r * 1e-7;
+    const double ramp = std::min(1.0, (overlap_fraction * r + 1e-7) / (0.1 * r));
+    EXPECT_NEAR(m.smooth_joints.at(0).normal_force, ramp * full, 1e-9 * full) << overlap_fraction;
+  }
+}
+
 TEST(SmoothJoint, InTheEngineTheForceFollowsTheJointNormalNotTheCentreLine) {
   Material mat = test::stiff_rock();
   mat.smooth_joint = joint_props();
   mat.damping = 0.0;
   const double r = 5e-4;
-  Model m = test::two_spheres(r, r, 2 * r - 1e-6, mat);
+  // Overlapping by more than the area's ramp (a tenth of R), so the full area acts.
+  Model m = test::two_spheres(r, r, 2 * r - 0.15 * r, mat);
   const double tilt = 30.0 * std::numbers::pi / 180.0;
   TriangleMesh plane;
   // A plane through the contact point, normal (sin t, 0, cos t).
-  const Vec3 n(std::sin(tilt), 0.0, std::cos(tilt)), c(0, 0, r);
+  const Vec3 n(std::sin(tilt), 0.0, std::cos(tilt)), c(0, 0, 0.925 * r);
   const Vec3 u = Vec3::UnitY().cross(n).normalized(), v = n.cross(u);
   for (int a = -1; a <= 1; a += 2)
     for (int b = -1; b <= 1; b += 2) plane.vertices.push_back(c + 0.01 * (a * u + b * v));

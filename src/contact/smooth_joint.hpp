@@ -30,6 +30,10 @@ enum class JointState : uint8_t { open = 0, sticking = 1, sliding = 2, bonded = 
 const char* joint_state_name(JointState s);
 
 struct SmoothJoint {
+  // An unbonded joint's area grows from zero to A over this fraction of min(R1,R2) of the
+  // spheres' overlap, so that joints at the edge of touching do not chatter.
+  static constexpr double area_ramp = 0.1;
+
   uint32_t i = 0, j = 0;           // particle indices, i < j (reordered with the particles)
   Vec3 normal = Vec3::UnitZ();     // joint normal, unit, from i's side of the joint to j's
   double normal_force = 0.0;       // N, compression positive

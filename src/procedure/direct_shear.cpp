@@ -183,10 +183,19 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
     if (s.phase == Phase::consolidate) {
       step(m);
       ++s.phase_steps;
-      const double err = std::abs(top.normal_stress() - spec.normal_stress) / spec.normal_stress;
-      // Checked now and then: the ratio costs a pass over every contact.
-      if (s.phase_steps % 100 == 0 && err < spec.consolidation_tolerance &&
-          unbalanced_force_ratio(m) < spec.equilibrium_ratio) {
+      // Judged on the mean over windows of 100 steps (the platen and the block oscillate a
+      // little about the target), and the unbalanced force ratio at the window's end.
+      constexpr int window = 100;
+      s.window_stress += top.normal_stress();
+      bool settled = false;
+      if (s.phase_steps % window == 0) {
+        const double mean = s.window_stress / window;
+        s.window_stress = 0.0;
+        settled = std::abs(mean - spec.normal_stress) <
+                      spec.consolidation_tolerance * spec.normal_stress &&
+                  unbalanced_force_ratio(m) < spec.equilibrium_ratio;
+      }
+      if (settled) {
         s.phase = Phase::shear;
         s.phase_steps = 0;
         s.velocity = shear_velocity(m, spec);

@@ -45,11 +45,12 @@ struct ShearRow {
 // run resumed from a checkpoint continues as the uninterrupted one.
 struct ShearProgress {
   enum class Phase { consolidate = 0, shear = 1, done = 2 } phase = Phase::consolidate;
-  int64_t phase_steps = 0;                // steps in the current phase
-  double velocity = 0.0;                  // m/s of the upper half (fixed when shear begins)
-  double shear_start_time = 0.0;          // s
-  double upper_start_x = 0.0;             // m, the upper half's x- wall when shear began
-  double platen_start_z = 0.0;            // m
+  int64_t phase_steps = 0;       // steps in the current phase
+  double window_stress = 0.0;    // sum of sigma_n over the current 100-step consolidation window
+  double velocity = 0.0;         // m/s of the upper half (fixed when shear begins)
+  double shear_start_time = 0.0; // s
+  double upper_start_x = 0.0;    // m, the upper half's x- wall when shear began
+  double platen_start_z = 0.0;   // m
   double lower_length = 0.0, width = 0.0; // m, the box's inner size in plan
   int64_t cracks_before = 0;              // cracks present when the test began
   int rows_done = 0;                      // curve rows recorded

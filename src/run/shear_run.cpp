@@ -117,6 +117,7 @@ json progress_json(const ShearProgress& s) {
   for (const ShearRow& r : s.rows) rows.push_back(row_values(r));
   return {{"phase", static_cast<int>(s.phase)},
           {"phase_steps", s.phase_steps},
+          {"window_stress_pa", s.window_stress},
           {"velocity_m_per_s", s.velocity},
           {"shear_start_time_s", s.shear_start_time},
           {"upper_start_x_m", s.upper_start_x},
@@ -135,6 +136,7 @@ ShearProgress progress_from(const json& j, const fs::path& file) {
     if (phase < 0 || phase > 2) throw std::runtime_error("unknown phase");
     s.phase = static_cast<ShearProgress::Phase>(phase);
     s.phase_steps = j.at("phase_steps").get<int64_t>();
+    s.window_stress = j.at("window_stress_pa").get<double>();
     s.velocity = j.at("velocity_m_per_s").get<double>();
     s.shear_start_time = j.at("shear_start_time_s").get<double>();
     s.upper_start_x = j.at("upper_start_x_m").get<double>();

@@ -156,21 +156,25 @@ private:
     SmoothJoint& sj = m_.smooth_joints[pair.joint];
     const uint32_t i = pair.i, j = pair.j;
     const Vec3 d = p_.x[j] - p_.x[i];
+    const double rmin = std::min(p_.r[i], p_.r[j]);
+    double area = joint_area_factor_ * rmin * rmin;
     if (!sj.bonded) {
       const double reach = p_.r[i] + p_.r[j];
-      if (d.squaredNorm() >= reach * reach) {
+      const double d2 = d.squaredNorm();
+      if (d2 >= reach * reach) {
         sj.separate();
         return;
       }
+      // The area grows from zero over the first tenth of min(R) of the spheres' overlap: a
+      // joint at the edge of touching would otherwise switch on and off from step to step.
+      area *= std::min(1.0, (reach - std::sqrt(d2)) / (SmoothJoint::area_ramp * rmin));
     }
     const double di = p_.joint_distance[i], dj = p_.joint_distance[j];
     const double overlap = di + dj - d.dot(sj.normal);
     const Vec3 dv = (p_.v[j] - p_.v[i]) * dt_;
     const Vec3 shear = dv - dv.dot(sj.normal) * sj.normal;
-    const double rmin = std::min(p_.r[i], p_.r[j]);
     const bool was_bonded = sj.bonded;
-    const Vec3 force =
-        sj.update(overlap, shear, joint_area_factor_ * rmin * rmin, mat_.smooth_joint);
+    const Vec3 force = sj.update(overlap, shear, area, mat_.smooth_joint);
     if (was_bonded && !sj.bonded) {
       const double t = di + dj > 0.0 ? di / (di + dj) : 0.5;
       broken_joints_[tid].push_back(

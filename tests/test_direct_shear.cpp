@@ -1,0 +1,150 @@
+// Direct shear tests of jointed specimens against closed-form answers: a planar joint slides
+// at tan(phi) without dilation or interlocking, a saw-tooth follows Patton, CNS raises the
+// normal stress with the dilation, bonds make the joint stronger until they break.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "joint/joint_surface.hpp"
+#include "procedure/direct_shear.hpp"
+#include "shear_fixtures.hpp"
+
+namespace rj {
+namespace {
+
+constexpr double deg = std::numbers::pi / 180.0;
+
+test::JointedBox planar_box() {
+  return {"planar-24x6x6", Vec3(0.024, 0.006, 0.006), 4e-4, test::planar_surface(0.030, 0.010),
+          false};
+}
+
+test::JointedBox sawtooth_box() {
+  return {"saw15-16x8x10", Vec3(0.016, 0.008, 0.010), 4e-4,
+          test::sawtooth_surface(0.024, 0.012, 15.0, 0.008), false};
+}
+
+void make_bonds_unbreakable(Model& m) {
+  for (ParallelBond& b : m.bonds) b.tensile_strength = b.shear_strength = 1e300;
+}
+
+struct Result {
+  std::vector<ShearRow> rows;
+  ShearSummary summary;
+  Model model;
+};
+
+Result shear(Model m, DirectShear spec) {
+  ShearProgress s = start_direct_shear(m, spec);
+  run_direct_shear(m, spec, s);
+  return {s.rows, summarize_shear(s.rows, spec), std::move(m)};
+}
+
+double mean_diameter(const Model& m) {
+  double s = 0.0;
+  for (double r : m.particles.r) s += 2.0 * r;
+  return s / static_cast<double>(m.particles.size());
+}
+
+TEST(DirectShear, PlanarJointSlidesAtTanPhiWithoutDilationOrInterlocking) {
+  Model m = load_model(test::jointed_box(planar_box()));
+  make_bonds_unbreakable(m);
+  const double mu = m.material.smooth_joint.friction;
+  DirectShear spec;
+  spec.normal_stress = 2e6;
+  spec.shear_displacement = 10.0 * mean_diameter(m);
+  spec.step_displacement = 1e-4 * 4e-4;
+  spec.rows = 200;
+  const Result r = shear(std::move(m), spec);
+  EXPECT_NEAR(r.summary.peak_shear_stress / r.summary.peak_normal_stress, mu, 0.01 * mu);
+  EXPECT_NEAR(r.summary.residual_shear_stress / r.summary.residual_normal_stress, mu, 0.01 * mu);
+  // No interlocking: once mobilised (after a tenth of a diameter), tau/sigma_n stays at tan phi
+  // all the way to 10 diameters.
+  for (const ShearRow& row : r.rows) {
+    if (row.shear_displacement < 0.01 * spec.shear_displacement) continue;
+    EXPECT_NEAR(row.shear_stress / row.normal_stress, mu, 0.01 * mu)
+        << "at ds " << row.shear_displacement;
+    EXPECT_LT(std::abs(row.normal_displacement), 0.01 * row.shear_displacement + 1e-7)
+        << "at ds " << row.shear_displacement;
+  }
+  EXPECT_LT(std::abs(r.rows.back().normal_displacement), 0.01 * spec.shear_displacement);
+}
+
+TEST(DirectShear, SawToothFollowsPattonAndDilatesAtItsAngle) {
+  Model m = load_model(test::jointed_box(sawtooth_box()));
+  make_bonds_unbreakable(m);
+  const double phi = std::atan(m.material.smooth_joint.friction), i = 15.0 * deg;
+  DirectShear spec;
+  spec.normal_stress = 1e6;
+  spec.shear_displacement = 2e-3;
+  spec.step_displacement = 1e-4 * 4e-4;
+  spec.rows = 100;
+  const Result r = shear(std::move(m), spec);
+  const double patton = std::tan(phi + i);
+  EXPECT_NEAR(r.summary.peak_shear_stress / r.summary.peak_normal_stress, patton, 0.03 * patton);
+  EXPECT_NEAR(r.summary.peak_dilation_angle, 15.0, 1.0);
+}
+
+TEST(DirectShear, HalvingTheVelocityChangesThePeakByLessThanTwoPercent) {
+  const Model start = load_model(test::jointed_box(sawtooth_box()));
+  DirectShear spec;
+  spec.normal_stress = 1e6;
+  spec.shear_displacement = 1e-3;
+  spec.step_displacement = 1e-4 * 4e-4;
+  spec.rows = 50;
+  Model a = start;
+  make_bonds_unbreakable(a);
+  const Result fast = shear(std::move(a), spec);
+  spec.step_displacement *= 0.5;
+  Model b = start;
+  make_bonds_unbreakable(b);
+  const Result slow = shear(std::move(b), spec);
+  EXPECT_NEAR(slow.summary.peak_shear_stress, fast.summary.peak_shear_stress,
+              0.02 * slow.summary.peak_shear_stress);
+}
+
+TEST(DirectShear, ConstantNormalStiffnessRaisesTheNormalStressWithTheDilation) {
+  Model m = load_model(test::jointed_box(sawtooth_box()));
+  make_bonds_unbreakable(m);
+  DirectShear spec;
+  spec.normal_stress = 1e6;
+  spec.normal_stiffness = 2e11; // Pa/m: 0.1 MPa per 0.5 um... 0.2 MPa per micrometre
+  spec.shear_displacement = 1e-3;
+  spec.step_displacement = 1e-4 * 4e-4;
+  spec.rows = 50;
+  const Result r = shear(std::move(m), spec);
+  const ShearRow& last = r.rows.back();
+  ASSERT_GT(last.normal_displacement, 1e-4); // it dilates ...
+  const double expected = spec.normal_stress + spec.normal_stiffness * last.normal_displacement;
+  EXPECT_NEAR(last.normal_stress, expected, 0.02 * expected); // ... and sigma_n follows K dn
+  EXPECT_GT(last.normal_stress, 1.5 * spec.normal_stress);
+}
+
+TEST(DirectShear, BreakableTeethAtHighNormalStressFallBelowPattonAndCrackOnTheFacingFaces) {
+  Model m = load_model(test::jointed_box(sawtooth_box()));
+  const double phi = std::atan(m.material.smooth_joint.friction), i = 15.0 * deg;
+  DirectShear spec;
+  spec.normal_stress = 40e6;
+  spec.shear_displacement = 1.5e-3;
+  spec.step_displacement = 1e-4 * 4e-4;
+  spec.rows = 60;
+  const Result r = shear(std::move(m), spec);
+  EXPECT_LT(r.summary.peak_shear_stress, 0.95 * r.summary.peak_normal_stress * std::tan(phi + i));
+  ASSERT_GT(r.summary.cracks_tension + r.summary.cracks_shear, 20);
+  // Faces facing the shear (+x) rise along +x: their upward normal has n.x < 0. Count the
+  // cracks within two mean diameters of the surface by the face under them.
+  const JointSurface& js = *r.model.joint;
+  const double near = 2.0 * mean_diameter(r.model);
+  int facing = 0, away = 0;
+  for (const Crack& c : r.model.cracks) {
+    const auto hit = js.locator.under(c.position.x(), c.position.y());
+    if (!hit || std::abs(c.position.z() - hit->z) > near) continue;
+    (hit->normal.x() < 0.0 ? facing : away) += 1;
+  }
+  EXPECT_GT(facing, 2 * away) << facing << " cracks near faces facing the shear, " << away
+                              << " near the others";
+}
+
+} // namespace
+} // namespace rj
