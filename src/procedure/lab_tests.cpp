@@ -179,6 +179,8 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
   Particles& p = m.particles;
   if (p.size() < 10)
     throw std::invalid_argument("Brazilian test: the disc has fewer than 10 particles");
+  if (!(spec.seating_stress > 0.0))
+    throw std::invalid_argument("Brazilian test: the seating stress must be positive");
   const Extent e = extent(p);
   BrazilianResult out;
   out.diameter = 0.5 * ((e.hi.x() - e.lo.x()) + (e.hi.z() - e.lo.z()));
@@ -188,12 +190,51 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
   // Frictionless platens let a disc loaded a little off its diameter roll and slide out from
   // between them; the jaws of a Brazilian test hold it.
   for (Wall& w : m.walls) w.friction = 0.5;
+
+  // Seating: the rim of a bonded disc is rough at the grain scale, so platens placed on its
+  // extremes touch one grain each. Each platen is servo-controlled to the seating load
+  // (moving at most at the loading speed), which brings the disc onto both platens, centred,
+  // before the strain control starts.
+  const double seat_force = 0.5 * std::numbers::pi * spec.seating_stress * area;
+  const double speed = m.walls[0].velocity.norm();
+  for (Wall& w : m.walls) {
+    w.velocity.setZero();
+    w.servo.active = true;
+    w.servo.target_stress = seat_force / area;
+    w.servo.relaxation = 0.05;
+    w.servo.max_speed = speed;
+  }
+  int64_t seated_for = 0;
+  for (out.seating_steps = 0; out.seating_steps < spec.max_seating_steps;
+       out.seating_steps += spec.record_every) {
+    cycle(m, spec.record_every);
+    const double f0 = -m.walls[0].force.dot(m.walls[0].normal);
+    const double f1 = -m.walls[1].force.dot(m.walls[1].normal);
+    const bool seated = std::abs(f0 - seat_force) < 0.2 * seat_force &&
+                        std::abs(f1 - seat_force) < 0.2 * seat_force;
+    seated_for = seated ? seated_for + spec.record_every : 0;
+    if (seated_for >= 10 * spec.record_every) break;
+  }
+  out.seating_force = platen_force(m);
+  for (Wall& w : m.walls) w.servo.active = false;
+  m.walls[0].velocity = Vec3(0, 0, speed);
+  m.walls[1].velocity = Vec3(0, 0, -speed);
+  m.cracks.clear(); // cracks count from the strain-controlled loading on
+  if (progress) {
+    std::ostringstream msg;
+    msg << "disc seated at " << out.seating_force << " N after " << out.seating_steps << " steps";
+    progress(msg.str());
+  }
+
   auto row = [&](CurvePoint& c) { c.axial_stress = c.force / area; };
   CompressionTestSpec disc_spec = spec;
   disc_spec.stop_strain_factor = std::max(spec.stop_strain_factor, 3.0);
-  out.steps = load_to_failure(m, disc_spec, out.curve, row, progress);
+  out.steps = out.seating_steps + load_to_failure(m, disc_spec, out.curve, row, progress);
   const size_t peak = peak_index(out.curve);
   out.peak_force = out.curve[peak].force;
+  out.peak_strain = out.curve[peak].axial_strain;
+  out.cracks_at_peak = out.curve[peak].tensile_cracks + out.curve[peak].shear_cracks;
+  out.cracks_at_end = out.curve.back().tensile_cracks + out.curve.back().shear_cracks;
   out.tensile_strength = 2.0 * out.peak_force / (std::numbers::pi * out.diameter * out.thickness);
   return out;
 }

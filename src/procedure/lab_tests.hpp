@@ -18,6 +18,11 @@ struct CompressionTestSpec {
                                    // (the Brazilian test uses at least 3)
   double max_strain = 0.05;        // stop at this axial strain whatever happens
   int record_every = 20;           // steps between rows of the curve
+  // Brazilian test: the platens are first servo-controlled to a seating load (as
+  // 2 F / (pi D t), Pa) so that the disc bears on them through more than one grain, then
+  // close at the strain rate.
+  double seating_stress = 0.5e6;
+  int max_seating_steps = 20000;
 };
 
 struct CurvePoint {
@@ -43,6 +48,10 @@ struct UcsResult {
 struct BrazilianResult {
   double tensile_strength = 0.0; // Pa: 2 F / (pi D t) at the peak force
   double peak_force = 0.0;       // N
+  double peak_strain = 0.0;      // platen closure / D from the seated state, at the peak
+  double seating_force = 0.0;    // N on the platens when the strain control began
+  int64_t seating_steps = 0;
+  size_t cracks_at_peak = 0, cracks_at_end = 0;
   std::vector<CurvePoint> curve;
   int64_t steps = 0;
   double diameter = 0.0, thickness = 0.0; // m
@@ -51,7 +60,8 @@ struct BrazilianResult {
 // Unconfined compression of a cylinder (axis z) between two platens placed on its ends.
 UcsResult run_ucs(Model specimen, const CompressionTestSpec& spec, const Progress& progress = {});
 
-// A disc (axis y) loaded across its diameter along z.
+// A disc (axis y) loaded across its diameter along z: seated, then strain-controlled until
+// the force has dropped for good; the tensile strength from the largest force.
 BrazilianResult run_brazilian(Model specimen, const CompressionTestSpec& spec,
                               const Progress& progress = {});
 
