@@ -27,7 +27,6 @@ struct BoxPacking {
   double overcompression = 0.02;   // the growth ends at this much below the box porosity
   double isotropic_stress = 1e6;   // Pa: mean contact stress inside after settling (locked-in)
   double stress_tolerance = 0.05;  // relative
-  double equilibrium_ratio = 1e-2; // mean unbalanced force / mean contact force at equilibrium
   int max_settle_steps = 6000;     // budget of the radius scaling to the isotropic stress
   int steps_per_round = 500;       // most steps between two radius scalings
   double jammed_contacts = 6.0;    // the growth stops at this many contacts per particle
