@@ -45,6 +45,7 @@ Drawn draw(const rj::Model& m, const std::string& by, View view = View::top) {
   Scene s = d.scene;
   if (view == View::section) s = section(s, section_plane(bounds));
   d.image = render_scene(s, d.camera, W, H);
+  // RJ_DUMP=DIR keeps the images, to look at them.
   if (const char* dump = std::getenv("RJ_DUMP"))
     write_png(std::string(dump) + "/" + by + "_" + to_string(view) + "_" +
                   std::to_string(rj::model_to_polydata(m).point_count() + m.cracks.size()) + ".png",
