@@ -88,7 +88,7 @@ TEST(Brazilian, TensileStrengthFromThePeakForce) {
 
 // NOT MET YET (docs/calibration.md, "Brazilian test"): bonded-particle granite with equal bond
 // tensile and shear strengths splits at a tenth to a quarter of its UCS (Potyondy & Cundall
-// 2004), 14-36 MPa for the calibrated material's 142.5 MPa; this disc gives about 9 MPa, as
+// 2004), 14-36 MPa for the calibrated material's 142.5 MPa; this disc gives about 6.6 MPa, as
 // the platens bear on one or two rim grains, which crush first.
 TEST(Brazilian, DISABLED_TensileStrengthInThePfcRange) {
   const BrazilianResult& r = split_disc().result;
