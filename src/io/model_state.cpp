@@ -206,6 +206,12 @@ vtk::PolyData model_to_polydata(const Model& m) {
   w.field("wall_area_m2", area);
   w.field("wall_friction", friction);
   w.field("wall_servo", servo, 4);
+  std::vector<double> servo_integral;
+  for (const Wall& x : m.walls) {
+    servo_integral.push_back(x.servo.integral_gain);
+    servo_integral.push_back(x.servo.drift);
+  }
+  w.field("wall_servo_integral", servo_integral, 2);
   w.field("wall_finite", finite);
   w.field("wall_contact_stiffness_N_per_m", stiff);
   w.field("wall_contacts", contacts);
@@ -401,6 +407,10 @@ Model model_from_polydata(const vtk::PolyData& d, const std::string& what) {
     x.servo.active = servo[4 * k] != 0.0, x.servo.target_stress = servo[4 * k + 1];
     x.servo.relaxation = servo[4 * k + 2], x.servo.max_speed = servo[4 * k + 3];
     x.finite = finite[k] != 0;
+    if (d.find_field_array("wall_servo_integral")) {
+      const auto& si = r.field<double>("wall_servo_integral", nw, 2);
+      x.servo.integral_gain = si[2 * k], x.servo.drift = si[2 * k + 1];
+    }
     x.contacts = static_cast<int>(contacts[k]);
     m.walls.push_back(x);
   }

@@ -97,6 +97,9 @@ JointReport insert_joint(Model& m, const TriangleMesh& surface, const JointInser
   report.mean_plane_z = mean_height(js.mesh);
 
   Particles& p = m.particles;
+  // The positions at insertion are the joint's reference: smooth joints measure the blocks'
+  // approach from them.
+  p.x0 = p.x;
   for (size_t k = 0; k < p.size(); ++k) {
     p.side[k] = static_cast<int8_t>(js.side(p.x[k]));
     p.joint_distance[k] = js.distance(p.x[k]);

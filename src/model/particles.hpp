@@ -18,7 +18,9 @@ struct Particles {
   std::vector<Vec3> w;         // angular velocity (rad/s)
   std::vector<Vec3> f;         // force of the current step (N)
   std::vector<Vec3> t;         // moment of the current step (N m)
-  std::vector<Vec3> x0;        // position when the model was made (displacement reference)
+  std::vector<Vec3> x0;        // position when the model was made (displacement reference; in
+                               // a jointed specimen, when the joint was inserted: smooth joints
+                               // measure their normal overlap from it, so it is never reset)
   std::vector<Vec3> x_ref;     // position at the last neighbour-list build
   std::vector<double> r;       // radius (m)
   std::vector<double> mass;    // inertial mass (kg); may be scaled for quasi-static runs
@@ -26,8 +28,7 @@ struct Particles {
   std::vector<uint32_t> id;    // stable identity; indices change when particles are reordered
   std::vector<uint8_t> flags;
   std::vector<int8_t> side; // side of the joint: -1 below, +1 above, 0 none
-  // Distance from the joint surface when the joint was inserted (m, >= 0): smooth joints
-  // measure their normal overlap from it.
+  // Distance from the joint surface when the joint was inserted (m, >= 0).
   std::vector<double> joint_distance;
 
   size_t size() const { return x.size(); }

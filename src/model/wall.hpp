@@ -12,6 +12,11 @@ struct StressServo {
   double target_stress = 0.0; // Pa, compression positive, on the wall's area
   double relaxation = 0.5;    // fraction of the stress error removed per step (PFC's alpha)
   double max_speed = 1.0;     // m/s, cap on the servo velocity
+  // Integral action: a wall that must keep moving to hold its stress (a dilating joint under
+  // the platen) needs a standing error under a purely proportional servo; the drift velocity
+  // integrates the proportional one with this gain per step (0: off).
+  double integral_gain = 0.0;
+  double drift = 0.0; // m/s along the normal
 };
 
 struct Wall {

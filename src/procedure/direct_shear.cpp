@@ -123,6 +123,7 @@ ShearProgress start_direct_shear(Model& m, const DirectShear& spec) {
   top.servo.active = true;
   top.servo.target_stress = spec.normal_stress;
   top.servo.relaxation = 0.2;
+  top.servo.integral_gain = 2e-3; // the drift follows the dilation within ~500 steps
   top.area = size.x() * size.y();
   m.walls.push_back(top);
   for (Wall& w : m.walls) {

@@ -39,6 +39,11 @@ void update_servos(Model& m) {
     } else {
       speed = error > 0.0 ? w.servo.max_speed : (error < 0.0 ? -w.servo.max_speed : 0.0);
     }
+    if (w.servo.integral_gain > 0.0) {
+      w.servo.drift = std::clamp(w.servo.drift + w.servo.integral_gain * speed, -w.servo.max_speed,
+                                 w.servo.max_speed);
+      speed += w.servo.drift;
+    }
     speed = std::clamp(speed, -w.servo.max_speed, w.servo.max_speed);
     // Moving along the normal compresses the particles.
     w.velocity = speed * w.normal;
@@ -169,13 +174,17 @@ private:
       // joint at the edge of touching would otherwise switch on and off from step to step.
       area *= std::min(1.0, (reach - std::sqrt(d2)) / (SmoothJoint::area_ramp * rmin));
     }
-    const double di = p_.joint_distance[i], dj = p_.joint_distance[j];
-    const double overlap = di + dj - d.dot(sj.normal);
+    // The blocks' approach along the joint normal since the joint was inserted: zero then,
+    // and the same measure for a joint made then or during the run, whatever the faces'
+    // orientations (the distances to the surface are this for a single plane).
+    const Vec3 approach = (p_.x[i] - p_.x0[i]) - (p_.x[j] - p_.x0[j]);
+    const double overlap = approach.dot(sj.normal);
     const Vec3 dv = (p_.v[j] - p_.v[i]) * dt_;
     const Vec3 shear = dv - dv.dot(sj.normal) * sj.normal;
     const bool was_bonded = sj.bonded;
     const Vec3 force = sj.update(overlap, shear, area, mat_.smooth_joint);
     if (was_bonded && !sj.bonded) {
+      const double di = p_.joint_distance[i], dj = p_.joint_distance[j];
       const double t = di + dj > 0.0 ? di / (di + dj) : 0.5;
       broken_joints_[tid].push_back(
           {static_cast<uint32_t>(pair.joint), p_.x[i] + t * d, sj.normal});
