@@ -82,7 +82,20 @@ TEST(DirectShear, SawToothFollowsPattonAndDilatesAtItsAngle) {
   spec.rows = 100;
   const Result r = shear(std::move(m), spec);
   const double patton = std::tan(phi + i);
-  EXPECT_NEAR(r.summary.peak_shear_stress / r.summary.peak_normal_stress, patton, 0.03 * patton);
+  // Unbreakable teeth: once the upper block rides up the faces (after a tenth of the shear),
+  // tau/sigma_n stays on Patton's line. (The first few micrometres, while the faces that
+  // face away still touch and the platen starts to rise, overshoot it: see docs/joint.md.)
+  double sum = 0.0;
+  int n = 0;
+  for (const ShearRow& row : r.rows) {
+    if (row.shear_displacement < 0.1 * spec.shear_displacement) continue;
+    EXPECT_NEAR(row.shear_stress / row.normal_stress, patton, 0.03 * patton)
+        << "at ds " << row.shear_displacement;
+    sum += row.shear_stress / row.normal_stress;
+    ++n;
+  }
+  ASSERT_GT(n, 10);
+  EXPECT_NEAR(sum / n, patton, 0.03 * patton);
   EXPECT_NEAR(r.summary.peak_dilation_angle, 15.0, 1.0);
 }
 

@@ -83,6 +83,7 @@ ShearProgress start_direct_shear(Model& m, const DirectShear& spec) {
   check(std::isfinite(spec.velocity) && spec.velocity >= 0.0, "the velocity must not be negative");
   check(std::isfinite(spec.gap) && spec.gap >= 0.0, "the box gap must not be negative");
   check(spec.rows >= 2, "the curve needs at least 2 rows");
+  check(spec.ramp_steps >= 1, "the velocity ramp needs at least one step");
   check(m.particles.size() > 0, "the specimen has no particles");
   check(m.joint != nullptr, "the specimen has no joint (make it with rj-specimen --joint)");
   check(m.walls.empty(), "the specimen has walls already (is it a test in progress? use --resume)");
@@ -203,9 +204,7 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
         s.shear_start_time = m.time;
         s.upper_start_x = wall_named(m, "upper x-").point.x();
         s.platen_start_z = top.point.z();
-        for (Wall& w : m.walls)
-          if (is_upper_side(w.name)) w.velocity = Vec3(s.velocity, 0.0, 0.0);
-        m.frame_velocity_above = Vec3(s.velocity, 0.0, 0.0);
+
         if (events.phase_change) {
           std::ostringstream msg;
           msg << "consolidated to " << top.normal_stress() / 1e6 << " MPa in " << m.step
@@ -229,6 +228,13 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
       const double dn = top.point.z() - s.platen_start_z;
       top.area = contact_area(s, ds);
       top.servo.target_stress = target_normal_stress(spec, s, dn);
+      // The upper half speeds up over the first steps: a sudden start shakes the block and the
+      // platen lags the first dilation, which shows as a false early peak.
+      const double speed =
+          s.velocity * std::min(1.0, static_cast<double>(s.phase_steps + 1) / spec.ramp_steps);
+      for (Wall& w : m.walls)
+        if (is_upper_side(w.name)) w.velocity = Vec3(speed, 0.0, 0.0);
+      m.frame_velocity_above = Vec3(speed, 0.0, 0.0);
       step(m);
       ++s.phase_steps;
       const ShearRow now = read_shear_box(m, s);

@@ -25,6 +25,7 @@ struct DirectShear {
   double gap = 0.0;                      // m between the halves around the joint's height range;
                                          // 0: the mean particle radius
   int rows = 400;                        // curve rows over the shear phase
+  int64_t ramp_steps = 5000;             // steps over which the upper half reaches its velocity
   double consolidation_tolerance = 0.01; // relative error of sigma_n to end consolidation
   double equilibrium_ratio = 1e-2;       // and the unbalanced force ratio
   int64_t max_consolidation_steps = 200000;

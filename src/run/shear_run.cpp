@@ -9,6 +9,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/model_state.hpp"
+#include "io/paraview_export.hpp"
 #include "io/vtk_xml.hpp"
 #include "joint/joint_surface.hpp"
 
@@ -39,6 +40,7 @@ json options_json(const ShearRunOptions& o, bool series) {
           {"step_displacement_m", t.step_displacement},
           {"gap_m", t.gap},
           {"rows", t.rows},
+          {"ramp_steps", t.ramp_steps},
           {"consolidation_tolerance", t.consolidation_tolerance},
           {"equilibrium_ratio", t.equilibrium_ratio},
           {"max_consolidation_steps", t.max_consolidation_steps},
@@ -60,6 +62,7 @@ ShearRunOptions options_from(const json& j, const fs::path& file) {
     t.step_displacement = j.at("step_displacement_m").get<double>();
     t.gap = j.at("gap_m").get<double>();
     t.rows = j.at("rows").get<int>();
+    t.ramp_steps = j.at("ramp_steps").get<int64_t>();
     t.consolidation_tolerance = j.at("consolidation_tolerance").get<double>();
     t.equilibrium_ratio = j.at("equilibrium_ratio").get<double>();
     t.max_consolidation_steps = j.at("max_consolidation_steps").get<int64_t>();
@@ -294,12 +297,18 @@ bool run_member(const fs::path& dir, const ShearRunOptions& o, Budget& budget, c
     char name[64];
     std::snprintf(name, sizeof name, "frames/frame_%04d.vtp", f);
     save_model(dir / name, m);
+    // Bonds, smooth joints, cracks, walls and the surface as their own polydata beside it.
+    paraview::write_companions(dir / name, m);
     std::vector<vtk::CollectionEntry> entries;
+    std::vector<paraview::CompanionFrame> parts;
     for (int k = 0; k <= f; ++k) {
-      std::snprintf(name, sizeof name, "frames/frame_%04d.vtp", k);
-      entries.push_back({s.rows[frame_row(k, o.frames, spec.rows)].time, name});
+      std::snprintf(name, sizeof name, "frames/frame_%04d", k);
+      const double t = s.rows[frame_row(k, o.frames, spec.rows)].time;
+      entries.push_back({t, std::string(name) + ".vtp"});
+      parts.push_back({t, dir / name});
     }
     vtk::write_pvd(dir / "frames.pvd", entries);
+    paraview::write_companion_collections(dir / "frames", parts);
   };
 
   ShearEvents ev;
