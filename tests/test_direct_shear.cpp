@@ -3,11 +3,15 @@
 // normal stress with the dilation, bonds make the joint stronger until they break.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <numbers>
 
+#include "io/atomic_file.hpp"
 #include "joint/joint_surface.hpp"
 #include "procedure/direct_shear.hpp"
+#include "run/shear_run.hpp"
 #include "shear_fixtures.hpp"
 
 namespace rj {
@@ -54,7 +58,7 @@ TEST(DirectShear, PlanarJointSlidesAtTanPhiWithoutDilationOrInterlocking) {
   DirectShear spec;
   spec.normal_stress = 2e6;
   spec.shear_displacement = 10.0 * mean_diameter(m);
-  spec.step_displacement = 1e-4 * 4e-4;
+  spec.step_displacement = 2e-4 * 4e-4;
   spec.rows = 200;
   const Result r = shear(std::move(m), spec);
   EXPECT_NEAR(r.summary.peak_shear_stress / r.summary.peak_normal_stress, mu, 0.01 * mu);
@@ -78,7 +82,7 @@ TEST(DirectShear, SawToothFollowsPattonAndDilatesAtItsAngle) {
   DirectShear spec;
   spec.normal_stress = 1e6;
   spec.shear_displacement = 2e-3;
-  spec.step_displacement = 1e-4 * 4e-4;
+  spec.step_displacement = 2e-4 * 4e-4;
   spec.rows = 100;
   const Result r = shear(std::move(m), spec);
   const double patton = std::tan(phi + i);
@@ -104,7 +108,7 @@ TEST(DirectShear, HalvingTheVelocityChangesThePeakByLessThanTwoPercent) {
   DirectShear spec;
   spec.normal_stress = 1e6;
   spec.shear_displacement = 1e-3;
-  spec.step_displacement = 1e-4 * 4e-4;
+  spec.step_displacement = 2e-4 * 4e-4;
   spec.rows = 50;
   Model a = start;
   make_bonds_unbreakable(a);
@@ -124,7 +128,7 @@ TEST(DirectShear, ConstantNormalStiffnessRaisesTheNormalStressWithTheDilation) {
   spec.normal_stress = 1e6;
   spec.normal_stiffness = 2e11; // Pa/m: 0.1 MPa per 0.5 um... 0.2 MPa per micrometre
   spec.shear_displacement = 1e-3;
-  spec.step_displacement = 1e-4 * 4e-4;
+  spec.step_displacement = 2e-4 * 4e-4;
   spec.rows = 50;
   const Result r = shear(std::move(m), spec);
   const ShearRow& last = r.rows.back();
@@ -140,7 +144,7 @@ TEST(DirectShear, BreakableTeethAtHighNormalStressFallBelowPattonAndCrackOnTheFa
   DirectShear spec;
   spec.normal_stress = 40e6;
   spec.shear_displacement = 1.5e-3;
-  spec.step_displacement = 1e-4 * 4e-4;
+  spec.step_displacement = 2e-4 * 4e-4;
   spec.rows = 60;
   const Result r = shear(std::move(m), spec);
   EXPECT_LT(r.summary.peak_shear_stress, 0.95 * r.summary.peak_normal_stress * std::tan(phi + i));
@@ -157,6 +161,63 @@ TEST(DirectShear, BreakableTeethAtHighNormalStressFallBelowPattonAndCrackOnTheFa
   }
   EXPECT_GT(facing, 2 * away) << facing << " cracks near faces facing the shear, " << away
                               << " near the others";
+}
+
+TEST(DirectShear, BondedJointPeaksAboveTheUnbondedOneAndFallsToItsResidual) {
+  const Model start = load_model(test::jointed_box(planar_box()));
+  DirectShear spec;
+  spec.normal_stress = 2e6;
+  spec.shear_displacement = 1.5e-3;
+  spec.step_displacement = 2e-4 * 4e-4;
+  spec.rows = 60;
+  Model plain = start;
+  make_bonds_unbreakable(plain);
+  const Result unbonded = shear(std::move(plain), spec);
+  Model glued = start;
+  make_bonds_unbreakable(glued);
+  for (SmoothJoint& sj : glued.smooth_joints) {
+    sj.bonded = true;
+    sj.state = JointState::bonded;
+    sj.tensile_strength = glued.material.smooth_joint.tensile_strength;
+    sj.shear_strength = glued.material.smooth_joint.shear_strength;
+  }
+  const Result bonded = shear(std::move(glued), spec);
+  EXPECT_GT(bonded.summary.peak_shear_stress, 1.2 * unbonded.summary.peak_shear_stress);
+  EXPECT_GT(bonded.summary.cracks_on_joint, 0);
+  EXPECT_NEAR(bonded.summary.residual_shear_stress / bonded.summary.residual_normal_stress,
+              unbonded.summary.residual_shear_stress / unbonded.summary.residual_normal_stress,
+              0.03 * unbonded.summary.residual_shear_stress /
+                  unbonded.summary.residual_normal_stress);
+}
+
+TEST(DirectShear, ResumedRunEqualsTheUninterruptedOne) {
+  namespace fs = std::filesystem;
+  const fs::path base = fs::temp_directory_path() / ("rj_resume_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  ShearRunOptions o;
+  o.specimen = test::jointed_box(sawtooth_box());
+  o.normal_stresses = {1e6};
+  o.test.shear_displacement = 2e-4;
+  o.test.step_displacement = 2e-4 * 4e-4;
+  o.test.rows = 20;
+  o.test.ramp_steps = 500;
+  o.frames = 2;
+  const ShearOutcome whole = run_shear(o, base / "whole");
+  ASSERT_TRUE(whole.finished);
+  const ShearOutcome first = run_shear(o, base / "parts", {}, 3500); // stops mid-shear
+  ASSERT_FALSE(first.finished);
+  ASSERT_TRUE(fs::exists(base / "parts" / "checkpoint.vtp"));
+  const ShearOutcome rest = resume_shear(base / "parts");
+  ASSERT_TRUE(rest.finished);
+  EXPECT_EQ(read_file(base / "whole" / "curve.csv"), read_file(base / "parts" / "curve.csv"));
+  const Model a = load_model(base / "whole" / "final.vtp"),
+              b = load_model(base / "parts" / "final.vtp");
+  ASSERT_EQ(a.particles.size(), b.particles.size());
+  for (size_t k = 0; k < a.particles.size(); ++k) ASSERT_EQ(a.particles.x[k], b.particles.x[k]);
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_FALSE(fs::exists(base / "parts" / "checkpoint.vtp"));
+  EXPECT_TRUE(fs::exists(base / "parts" / "frames.pvd"));
+  fs::remove_all(base);
 }
 
 } // namespace
