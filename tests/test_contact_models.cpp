@@ -230,8 +230,8 @@ TEST(ParallelBond, CoulombShearStrengthFallsWithTension) {
   const BondSection s(p, 1e-3, 1e-3);
   ParallelBond b;
   b.tensile_strength = 1e300;
-  b.shear_strength = 10e6;       // cohesion
-  b.normal_force = 2e6 * s.area; // 2 MPa tension
+  b.shear_strength = 10e6;                                      // cohesion
+  b.normal_force = 2e6 * s.area;                                // 2 MPa tension
   const double limit = 10e6 - 2e6 * std::tan(p.friction_angle); // tau_c = c - sigma tan(phi)
   b.shear_force = Vec3(0.999 * limit * s.area, 0, 0);
   EXPECT_EQ(b.failure(p, s), CrackMode::none);

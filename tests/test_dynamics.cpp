@@ -107,8 +107,7 @@ TEST(Dynamics, BondedCantileverDeflectsAsEulerBernoulli) {
   Model m;
   m.material = mat;
   m.reorder = false;
-  for (int k = 0; k <= bonds; ++k)
-    m.particles.add(Vec3(k * (2 * r + 1e-9), 0, 0), r, mat.density);
+  for (int k = 0; k <= bonds; ++k) m.particles.add(Vec3(k * (2 * r + 1e-9), 0, 0), r, mat.density);
   for (int k = 0; k < bonds; ++k) test::add_bond(m, k, k + 1, 1e300, 1e300);
   m.particles.flags[0] |= fixed_motion;
   m.loads.push_back({static_cast<uint32_t>(bonds), Vec3(0, 0, -load), Vec3::Zero()});

@@ -23,7 +23,8 @@ using namespace rj;
 namespace {
 
 std::filesystem::path temp_dir() {
-  auto d = std::filesystem::temp_directory_path() / ("rj_test_engine_" + std::to_string(::getpid()));
+  auto d =
+      std::filesystem::temp_directory_path() / ("rj_test_engine_" + std::to_string(::getpid()));
   std::filesystem::create_directories(d);
   return d;
 }
@@ -116,7 +117,8 @@ TEST(Detection, VerletListHoldsExactlyTheBruteForceContacts) {
     }
     // Random moves of up to a fifth of the skin.
     for (size_t k = 0; k < p.size(); ++k)
-      m.particles.x[k] += Vec3(rnd.uniform(-1, 1), rnd.uniform(-1, 1), rnd.uniform(-1, 1)) * 0.04e-3;
+      m.particles.x[k] +=
+          Vec3(rnd.uniform(-1, 1), rnd.uniform(-1, 1), rnd.uniform(-1, 1)) * 0.04e-3;
   }
   EXPECT_GT(rebuilds, 5);
 }
@@ -197,7 +199,8 @@ double peak_kinetic_energy(double fraction_of_critical) {
   const double crit = m.critical_dt;
   set_timestep(m, fraction_of_critical * crit);
   Random rnd(11);
-  for (Vec3& v : m.particles.v) v = Vec3(rnd.uniform(-1, 1), rnd.uniform(-1, 1), rnd.uniform(-1, 1)) * 1e-3;
+  for (Vec3& v : m.particles.v)
+    v = Vec3(rnd.uniform(-1, 1), rnd.uniform(-1, 1), rnd.uniform(-1, 1)) * 1e-3;
   double peak = 0;
   const int steps = static_cast<int>(1500 / fraction_of_critical);
   for (int s = 0; s < steps; ++s) {
