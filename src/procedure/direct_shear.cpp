@@ -30,9 +30,6 @@ Box particle_box(const Particles& p) {
 bool is_upper_side(const std::string& name) {
   return name.rfind("upper ", 0) == 0;
 }
-bool is_lower_side(const std::string& name) {
-  return name.rfind("lower ", 0) == 0;
-}
 
 const Wall& wall_named(const Model& m, const std::string& name) {
   for (const Wall& w : m.walls)
@@ -153,14 +150,18 @@ ShearRow read_shear_box(const Model& m, const ShearProgress& s) {
     r.normal_displacement = top.point.z() - s.platen_start_z;
   }
   const double area = contact_area(s, r.shear_displacement);
-  double upper = 0.0, lower = 0.0;
-  for (const Wall& w : m.walls) {
-    if (is_upper_side(w.name)) upper += w.force.x();
-    if (is_lower_side(w.name)) lower += w.force.x();
+  // The stresses the joint carries: every interaction between the blocks is a smooth joint,
+  // so their forces on the upper block are the whole load across the joint, without the
+  // inertia of the blocks the walls also feel while they speed up.
+  Vec3 across = Vec3::Zero();
+  const Particles& p = m.particles;
+  for (const SmoothJoint& j : m.smooth_joints) {
+    if (j.state == JointState::open) continue;
+    const Vec3 on_j = j.normal_force * j.normal + j.shear_force;
+    across += p.side[j.j] > 0 ? on_j : Vec3(-on_j);
   }
-  // The particles push the driven half back (-x) and drag the fixed one along (+x).
-  r.shear_stress = 0.5 * (lower - upper) / area;
-  r.normal_stress = -top.force.dot(top.normal) / area;
+  r.shear_stress = -across.x() / area;
+  r.normal_stress = across.z() / area;
   for (size_t k = static_cast<size_t>(s.cracks_before); k < m.cracks.size(); ++k) {
     const Crack& c = m.cracks[k];
     r.cracks_tension += c.mode == CrackMode::tension;

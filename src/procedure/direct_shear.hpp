@@ -4,9 +4,9 @@
 // a top platen whose servo holds the normal stress (CNL) or raises it with the dilation,
 // sigma_n = sigma_n0 + K dn (CNS). Phases: consolidate to sigma_n0, then shear.
 //
-// Stresses are over the area the two halves still share, (L - ds) W (the corrected area).
-// The shear stress is the mean of the force the driven upper half needs and the force the
-// fixed lower half feels, divided by that area.
+// Stresses are over the area the two halves still share, (L - ds) W (the corrected area), and
+// come from the forces of the smooth joints on the upper block: with joint-side checking they
+// are the whole load between the blocks.
 #include <cstdint>
 #include <functional>
 #include <string>
