@@ -71,9 +71,10 @@ TEST(DirectShear, PlanarJointSlidesAtTanPhiWithoutDilationOrInterlocking) {
         << "at ds " << row.shear_displacement;
     // The block settles by about 2 um while the shear is mobilised; from a fiftieth of the
     // shear on, |dn| stays under 1% of ds.
-    if (row.shear_displacement >= 0.02 * spec.shear_displacement)
+    if (row.shear_displacement >= 0.02 * spec.shear_displacement) {
       EXPECT_LT(std::abs(row.normal_displacement), 0.01 * row.shear_displacement)
           << "at ds " << row.shear_displacement;
+    }
   }
   EXPECT_LT(std::abs(r.rows.back().normal_displacement), 0.01 * spec.shear_displacement);
 }
