@@ -37,7 +37,7 @@ TEST(MaterialFile, SampleReadsWithUnits) {
   EXPECT_DOUBLE_EQ(m.material.bond.tensile_mean, 120e6);
   EXPECT_DOUBLE_EQ(m.material.contact.friction, 0.0);
   EXPECT_DOUBLE_EQ(m.isotropic_stress, 1e5);
-  EXPECT_DOUBLE_EQ(m.material.smooth_joint.normal_stiffness, 60e9);
+  EXPECT_DOUBLE_EQ(m.material.smooth_joint.normal_stiffness, 50e12); // "50GPa/mm"
   EXPECT_FALSE(m.material.bond.coulomb);
 }
 
