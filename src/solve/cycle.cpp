@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <omp.h>
+#include <tuple>
 #include <vector>
 
 #include "solve/neighbors.hpp"
@@ -253,42 +254,40 @@ private:
     update_servos(m_);
     for (Wall& w : m_.walls) w.point += w.velocity * dt_;
 
-    // Cracks in bond order, so the record does not depend on which thread found them.
-    std::vector<BrokenBond> all;
-    for (auto& list : broken_) all.insert(all.end(), list.begin(), list.end());
-    std::sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x.bond < y.bond; });
-    for (const BrokenBond& b : all) {
-      const ParallelBond& bond = m_.bonds[b.bond];
-      Crack crack;
-      crack.position = b.point;
-      crack.normal = b.normal;
-      crack.time = m_.time + dt_;
-      crack.step = m_.step + 1;
-      crack.size = mat_.bond.radius_multiplier * std::min(p_.r[bond.i], p_.r[bond.j]);
-      crack.id_i = p_.id[bond.i];
-      crack.id_j = p_.id[bond.j];
-      crack.mode = bond.broken;
-      m_.cracks.push_back(crack);
-    }
-    all.clear();
-    for (auto& list : broken_joints_) all.insert(all.end(), list.begin(), list.end());
-    std::sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x.bond < y.bond; });
-    for (const BrokenBond& b : all) {
-      const SmoothJoint& sj = m_.smooth_joints[b.bond];
-      Crack crack;
-      crack.position = b.point;
-      crack.normal = b.normal;
-      crack.time = m_.time + dt_;
-      crack.step = m_.step + 1;
-      crack.size = mat_.bond.radius_multiplier * std::min(p_.r[sj.i], p_.r[sj.j]);
-      crack.id_i = p_.id[sj.i];
-      crack.id_j = p_.id[sj.j];
-      crack.mode = sj.broken;
-      crack.on_joint = true;
-      m_.cracks.push_back(crack);
-    }
+    // Cracks in bond order (parallel bonds, then the joints' bonds), so the record does not
+    // depend on which thread found them.
+    record_cracks(broken_, [&](uint32_t k) {
+      const ParallelBond& b = m_.bonds[k];
+      return std::tuple(b.i, b.j, b.broken, false);
+    });
+    record_cracks(broken_joints_, [&](uint32_t k) {
+      const SmoothJoint& sj = m_.smooth_joints[k];
+      return std::tuple(sj.i, sj.j, sj.broken, true);
+    });
     m_.time += dt_;
     ++m_.step;
+  }
+
+  // ends(index) gives the broken link's particles, mode and whether it lies on the joint.
+  template <class Ends>
+  void record_cracks(const std::vector<std::vector<BrokenBond>>& per_thread, const Ends& ends) {
+    std::vector<BrokenBond> all;
+    for (const auto& list : per_thread) all.insert(all.end(), list.begin(), list.end());
+    std::sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x.bond < y.bond; });
+    for (const BrokenBond& b : all) {
+      const auto [i, j, mode, on_joint] = ends(b.bond);
+      Crack crack;
+      crack.position = b.point;
+      crack.normal = b.normal;
+      crack.time = m_.time + dt_;
+      crack.step = m_.step + 1;
+      crack.size = mat_.bond.radius_multiplier * std::min(p_.r[i], p_.r[j]);
+      crack.id_i = p_.id[i];
+      crack.id_j = p_.id[j];
+      crack.mode = mode;
+      crack.on_joint = on_joint;
+      m_.cracks.push_back(crack);
+    }
   }
 
   Model& m_;
