@@ -2,6 +2,7 @@
 // saved as a model state, with a JSON summary of its genesis.
 #include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <omp.h>
 #include <sstream>
 
@@ -123,11 +124,11 @@ int main(int argc, char** argv) {
     char joint_json[512] = "";
     if (with_joint)
       std::snprintf(joint_json, sizeof joint_json,
-                    ", \"joint\": \"%s\", \"joint_offset_m\": %.9g, \"joint_bonded\": %s, "
+                    ", \"joint\": %s, \"joint_offset_m\": %.9g, \"joint_bonded\": %s, "
                     "\"smooth_joints\": %zu, \"bonded_smooth_joints\": %zu, "
                     "\"bonds_replaced\": %zu, \"joint_area_m2\": %.9g, "
                     "\"particles_above\": %zu, \"particles_below\": %zu",
-                    vm["joint"].as<std::string>().c_str(), insertion.offset,
+                    nlohmann::json(vm["joint"].as<std::string>()).dump().c_str(), insertion.offset,
                     insertion.bonded ? "true" : "false", jr.smooth_joints, jr.bonded_joints,
                     jr.bonds_replaced, jr.joint_area_m2, jr.particles_above, jr.particles_below);
     char json[2048];
