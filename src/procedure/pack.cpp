@@ -1,6 +1,7 @@
 #include "procedure/pack.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -142,6 +143,9 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
   Model m;
   m.material = material;
   m.material.contact.friction = 0.0; // frictionless while packing, as in PFC genesis
+  // A lighter local damping while packing lets the growing particles rearrange into a denser
+  // jammed packing; under the usual 0.7 the jamming porosity rises with the packing's size.
+  if (spec.damping >= 0.0) m.material.damping = spec.damping;
   m.seed = spec.seed;
   m.skin = 0.2 * spec.rmin;
   const Vec3 L = spec.size;
@@ -274,14 +278,28 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
     prev_s = scale, prev_p = stress;
     set_scale(next);
   }
-  int within = 0;
+  std::array<double, 6> window{}; // the core stress every 50 steps, the last 300 steps'
+  size_t samples = 0;
   double integral = 0.0;
   while (steps - settle_start < spec.max_settle_steps) {
     run(50);
     stress = region_contact_stress(m, core_lo, core_hi);
-    within = std::abs(stress - target) <= spec.stress_tolerance * target ? within + 50 : 0;
-    if (within >= 300) break;
-    // Proportional-integral: the integral term keeps pace with the creep.
+    // A packing this close to unjamming breathes: its stress swings by a few per cent over a
+    // few hundred steps. Done when the mean of the last 300 steps' samples is within the
+    // tolerance and none of them is off by more than twice it.
+    window[samples++ % window.size()] = stress;
+    if (samples >= window.size()) {
+      double mean = 0.0, worst = 0.0;
+      for (double v : window) mean += v / static_cast<double>(window.size());
+      for (double v : window) worst = std::max(worst, std::abs(v - target));
+      if (std::abs(mean - target) <= spec.stress_tolerance * target &&
+          worst <= 2.0 * spec.stress_tolerance * target)
+        break;
+    }
+    // Proportional-integral: the integral term keeps pace with the creep. It restarts when
+    // the error changes sign, so that what it gathered while the packing crept down from
+    // above does not carry the radii past the target (the packing would unjam).
+    if ((target - stress) * integral < 0.0) integral = 0.0;
     integral = std::clamp(integral + 0.25 * (target - stress), -10.0 * target, 10.0 * target);
     const double stiff = affine_stiffness() + stress;
     const double factor = stiff > 0.0 ? (0.5 * (target - stress) + integral) / stiff : 1e-4;
@@ -336,6 +354,7 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
   for (size_t k = 0; k < p.size(); ++k) p.v[k].setZero(), p.w[k].setZero();
   p.x0 = p.x;
   m.material.contact.friction = material.contact.friction;
+  m.material.damping = material.damping;
   rebuild_neighbors(m, true);
   m.time = 0.0;
   m.step = 0;

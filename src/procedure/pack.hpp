@@ -6,7 +6,10 @@
 // inside equals the requested isotropic stress, floaters removed. The walls never move: the
 // whole geometry is finally scaled back so that the radii are the drawn ones (linear
 // contacts make the stress invariant under that scaling); PackingReport::box has the box's
-// final edges.
+// final edges. The packing is made under a lighter local damping than the material's
+// (BoxPacking::damping; the material's is restored at the end): the heavier it is, the less
+// the particles rearrange as they grow and the looser the jammed packing, the more so the
+// larger the packing (docs/specimen.md).
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -21,17 +24,18 @@ struct BoxPacking {
   double ratio = 1.66;              // rmax / rmin
   double porosity = 0.36;           // box porosity the number of particles is drawn for
   uint64_t seed = 1;
-  double initial_scale = 0.75;     // radii at placement, as a fraction of the drawn ones
-  int expansion_stages = 40;       // radius growth: stages of steps_per_stage steps each up to
-  int steps_per_stage = 25;        // the drawn radii (the growth stops earlier once jammed)
-  double overcompression = 0.02;   // the growth ends at this much below the box porosity
-  double isotropic_stress = 1e6;   // Pa: mean contact stress inside after settling (locked-in)
-  double stress_tolerance = 0.05;  // relative
-  int max_settle_steps = 6000;     // budget of the radius scaling to the isotropic stress
-  int steps_per_round = 500;       // most steps between two radius scalings
-  double jammed_contacts = 6.0;    // the growth stops at this many contacts per particle
-  int min_contacts = 3;            // particles with fewer neighbours are floaters, removed
-  double floater_gap = 0.0;        // m: neighbours closer than this count (0: touching)
+  double initial_scale = 0.75;    // radii at placement, as a fraction of the drawn ones
+  int expansion_stages = 40;      // radius growth: stages of steps_per_stage steps each up to
+  int steps_per_stage = 25;       // the drawn radii (the growth stops earlier once jammed)
+  double overcompression = 0.02;  // the growth ends at this much below the box porosity
+  double damping = 0.4;           // local damping while packing (< 0: the material's)
+  double isotropic_stress = 1e6;  // Pa: mean contact stress inside after settling (locked-in)
+  double stress_tolerance = 0.05; // relative
+  int max_settle_steps = 6000;    // budget of the radius scaling to the isotropic stress
+  int steps_per_round = 500;      // most steps between two radius scalings
+  double jammed_contacts = 6.0;   // the growth stops at this many contacts per particle
+  int min_contacts = 3;           // particles with fewer neighbours are floaters, removed
+  double floater_gap = 0.0;       // m: neighbours closer than this count (0: touching)
 };
 
 struct PackingReport {
