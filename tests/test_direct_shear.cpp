@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <unordered_map>
 
 #include "io/atomic_file.hpp"
 #include "joint/joint_surface.hpp"
@@ -37,12 +38,19 @@ struct Result {
   std::vector<ShearRow> rows;
   ShearSummary summary;
   Model model;
+  size_t cracks_before_shear = 0; // cracks of the specimen and of the consolidation
 };
 
 Result shear(Model m, DirectShear spec) {
   ShearProgress s = start_direct_shear(m, spec);
-  run_direct_shear(m, spec, s);
-  return {s.rows, summarize_shear(s.rows, spec), std::move(m)};
+  size_t before = 0;
+  bool consolidated = false;
+  ShearEvents events;
+  events.phase_change = [&](const std::string&) {
+    if (!consolidated) before = m.cracks.size(), consolidated = true;
+  };
+  run_direct_shear(m, spec, s, events);
+  return {s.rows, summarize_shear(s.rows, spec), std::move(m), before};
 }
 
 double mean_diameter(const Model& m) {
@@ -107,23 +115,25 @@ TEST(DirectShear, SawToothFollowsPattonAndDilatesAtItsAngle) {
   EXPECT_NEAR(r.summary.peak_dilation_angle, 15.0, 1.0);
 }
 
-// Not met yet (issue 5 open): the peak of this short saw-tooth run is a spike of the joint
-// forces while the upper half speeds up (2.9 MPa at 2e-4 Rmin per step, 1.7 MPa at half that,
-// for a plateau of 1.0 MPa), so the peak is not yet a quasi-static figure.
-TEST(DirectShear, DISABLED_HalvingTheVelocityChangesThePeakByLessThanTwoPercent) {
+// Quasi-static at the default velocity (5e-5 Rmin per step): the peak, which for unbreakable
+// teeth is reached while the upper half speeds up, hardly changes at half the velocity. (At
+// 2e-4 Rmin per step with an abrupt start and a lagging platen it was 2.9 MPa against 1.7 MPa
+// at half that, for a plateau of 1.0 MPa: see docs/joint.md.)
+TEST(DirectShear, HalvingTheVelocityChangesThePeakByLessThanTwoPercent) {
   const Model start = load_model(test::jointed_box(sawtooth_box()));
   DirectShear spec;
   spec.normal_stress = 1e6;
-  spec.shear_displacement = 1e-3;
-  spec.step_displacement = 2e-4 * 4e-4;
+  spec.shear_displacement = 5e-4;
   spec.rows = 50;
   Model a = start;
   make_bonds_unbreakable(a);
   const Result fast = shear(std::move(a), spec);
-  spec.step_displacement *= 0.5;
+  spec.step_displacement = 0.5 * 5e-5 * 4e-4; // half the default
   Model b = start;
   make_bonds_unbreakable(b);
   const Result slow = shear(std::move(b), spec);
+  RecordProperty("peak_fast_pa", std::to_string(fast.summary.peak_shear_stress));
+  RecordProperty("peak_slow_pa", std::to_string(slow.summary.peak_shear_stress));
   EXPECT_NEAR(slow.summary.peak_shear_stress, fast.summary.peak_shear_stress,
               0.02 * slow.summary.peak_shear_stress);
 }
@@ -160,22 +170,30 @@ TEST(DirectShear,
   EXPECT_LT(r.summary.peak_shear_stress, 0.95 * r.summary.peak_normal_stress * std::tan(phi + i));
   ASSERT_GT(r.summary.cracks_tension + r.summary.cracks_shear, 20);
   // Faces facing the shear (+x) rise along +x: their upward normal has n.x < 0. Count the
-  // cracks within two mean diameters of the surface by the face under them.
+  // cracks within two mean diameters of the surface by the face under them, where the rock
+  // was when the joint was made (the middle of the bond's particles' reference positions), so
+  // that the upper block's teeth, which have moved on by the shear, are judged by the face
+  // they were cut along.
   const JointSurface& js = *r.model.joint;
+  const Particles& p = r.model.particles;
+  std::unordered_map<uint32_t, size_t> index;
+  for (size_t k = 0; k < p.size(); ++k) index[p.id[k]] = k;
   const double near = 2.0 * mean_diameter(r.model);
   int facing = 0, away = 0;
-  for (const Crack& c : r.model.cracks) {
-    const auto hit = js.locator.under(c.position.x(), c.position.y());
-    if (!hit || std::abs(c.position.z() - hit->z) > near) continue;
+  for (size_t k = r.cracks_before_shear; k < r.model.cracks.size(); ++k) {
+    const Crack& c = r.model.cracks[k];
+    const auto i = index.find(c.id_i), j = index.find(c.id_j);
+    if (i == index.end() || j == index.end()) continue;
+    const Vec3 at = 0.5 * (p.x0[i->second] + p.x0[j->second]);
+    const auto hit = js.locator.under(at.x(), at.y());
+    if (!hit || std::abs(at.z() - hit->z) > near) continue;
     (hit->normal.x() < 0.0 ? facing : away) += 1;
   }
   EXPECT_GT(facing, 2 * away) << facing << " cracks near faces facing the shear, " << away
                               << " near the others";
 }
 
-// Not met yet (issue 5 open): the unbonded run's peak is the start-up spike (1.40 MPa for a
-// plateau of 1.15 MPa), above the bonded joint's 1.24 MPa.
-TEST(DirectShear, DISABLED_BondedJointPeaksAboveTheUnbondedOneAndFallsToItsResidual) {
+TEST(DirectShear, BondedJointPeaksAboveTheUnbondedOneAndFallsToItsResidual) {
   const Model start = load_model(test::jointed_box(planar_box()));
   DirectShear spec;
   spec.normal_stress = 2e6;
@@ -194,6 +212,13 @@ TEST(DirectShear, DISABLED_BondedJointPeaksAboveTheUnbondedOneAndFallsToItsResid
     sj.shear_strength = glued.material.smooth_joint.shear_strength;
   }
   const Result bonded = shear(std::move(glued), spec);
+  RecordProperty("peak_unbonded_pa", std::to_string(unbonded.summary.peak_shear_stress));
+  RecordProperty("peak_bonded_pa", std::to_string(bonded.summary.peak_shear_stress));
+  RecordProperty("residual_ratio_unbonded",
+                 std::to_string(unbonded.summary.residual_shear_stress /
+                                unbonded.summary.residual_normal_stress));
+  RecordProperty("residual_ratio_bonded", std::to_string(bonded.summary.residual_shear_stress /
+                                                         bonded.summary.residual_normal_stress));
   EXPECT_GT(bonded.summary.peak_shear_stress, 1.2 * unbonded.summary.peak_shear_stress);
   EXPECT_GT(bonded.summary.cracks_on_joint, 0);
   EXPECT_NEAR(bonded.summary.residual_shear_stress / bonded.summary.residual_normal_stress,
@@ -212,7 +237,7 @@ TEST(DirectShear, ResumedRunEqualsTheUninterruptedOne) {
   o.test.shear_displacement = 2e-4;
   o.test.step_displacement = 2e-4 * 4e-4;
   o.test.rows = 20;
-  o.test.ramp_steps = 500;
+  o.test.ramp_displacement = 2e-5;
   o.frames = 2;
   const ShearOutcome whole = run_shear(o, base / "whole");
   ASSERT_TRUE(whole.finished);

@@ -24,6 +24,9 @@ int main(int argc, char** argv) {
         "velocity", po::value<std::string>(),
         "velocity of the upper half (m/s, or e.g. 0.5m/s); default: 5e-5 x the smallest radius "
         "per time step (quasi-static: halving it changes the peak by less than 2%)")(
+        "start-up", po::value<std::string>(),
+        "shear displacement over which the upper half speeds up smoothly to the velocity "
+        "(length); default: half the mean particle radius")(
         "gap", po::value<std::string>(),
         "gap between the box halves beyond the joint's height range (length); default: the mean "
         "particle radius")("rows", po::value<int>()->default_value(400),
@@ -78,12 +81,16 @@ int main(int argc, char** argv) {
           rj::cli::quantity(vm, "shear-displacement", rj::Dimension::length);
       if (vm.count("velocity"))
         o.test.velocity = rj::cli::quantity(vm, "velocity", rj::Dimension::velocity);
+      if (vm.count("start-up"))
+        o.test.ramp_displacement = rj::cli::quantity(vm, "start-up", rj::Dimension::length);
       if (vm.count("gap")) o.test.gap = rj::cli::quantity(vm, "gap", rj::Dimension::length);
       o.test.rows = vm["rows"].as<int>();
       o.frames = vm["frames"].as<int>();
       o.checkpoint_every = vm["checkpoint-every"].as<long>();
       if (vm.count("velocity") && !(o.test.velocity > 0.0))
         throw std::invalid_argument("--velocity must be positive");
+      if (vm.count("start-up") && !(o.test.ramp_displacement > 0.0))
+        throw std::invalid_argument("--start-up must be positive");
       if (vm.count("gap") && !(o.test.gap > 0.0))
         throw std::invalid_argument("--gap must be positive");
       if (o.test.rows < 2) throw std::invalid_argument("--rows must be at least 2");

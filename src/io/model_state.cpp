@@ -212,6 +212,9 @@ vtk::PolyData model_to_polydata(const Model& m) {
     servo_integral.push_back(x.servo.drift);
   }
   w.field("wall_servo_integral", servo_integral, 2);
+  std::vector<double> servo_follow;
+  for (const Wall& x : m.walls) servo_follow.push_back(x.servo.follow);
+  w.field("wall_servo_follow", servo_follow);
   w.field("wall_finite", finite);
   w.field("wall_contact_stiffness_N_per_m", stiff);
   w.field("wall_contacts", contacts);
@@ -411,6 +414,8 @@ Model model_from_polydata(const vtk::PolyData& d, const std::string& what) {
       const auto& si = r.field<double>("wall_servo_integral", nw, 2);
       x.servo.integral_gain = si[2 * k], x.servo.drift = si[2 * k + 1];
     }
+    if (d.find_field_array("wall_servo_follow"))
+      x.servo.follow = r.field<double>("wall_servo_follow", nw)[k];
     x.contacts = static_cast<int>(contacts[k]);
     m.walls.push_back(x);
   }

@@ -17,6 +17,12 @@ struct StressServo {
   // integrates the proportional one with this gain per step (0: off).
   double integral_gain = 0.0;
   double drift = 0.0; // m/s along the normal
+  // Feed-forward: the wall also moves with this fraction of the velocity of the particles it
+  // touches (their stiffness-weighted mean along its normal), so the stress error closes
+  // against the stiffness of its own contacts rather than of the whole specimen behind them:
+  // a platen on a dilating joint rises with the block instead of lagging it. Below 1, the
+  // rest of the proportional servo still damps the specimen's bounce against the wall.
+  double follow = 0.0;
 };
 
 struct Wall {
@@ -34,6 +40,8 @@ struct Wall {
   // Results of the last step (sums over its contacts in a fixed order).
   Vec3 force = Vec3::Zero();      // total force the particles exert on the wall (N)
   double contact_stiffness = 0.0; // sum of the normal stiffnesses of its contacts (N/m)
+  double contact_speed = 0.0;     // stiffness-weighted mean velocity of the touching particles
+                                  // along the normal (m/s)
   int contacts = 0;
 
   Vec3 axis_v() const { return normal.cross(axis_u); }

@@ -80,7 +80,9 @@ ShearProgress start_direct_shear(Model& m, const DirectShear& spec) {
   check(std::isfinite(spec.velocity) && spec.velocity >= 0.0, "the velocity must not be negative");
   check(std::isfinite(spec.gap) && spec.gap >= 0.0, "the box gap must not be negative");
   check(spec.rows >= 2, "the curve needs at least 2 rows");
-  check(spec.ramp_steps >= 1, "the velocity ramp needs at least one step");
+  check(std::isfinite(spec.ramp_displacement) && spec.ramp_displacement >= 0.0 &&
+            spec.ramp_displacement < spec.shear_displacement,
+        "the start-up displacement must be between 0 and the shear displacement");
   check(m.particles.size() > 0, "the specimen has no particles");
   check(m.joint != nullptr, "the specimen has no joint (make it with rj-specimen --joint)");
   check(m.walls.empty(), "the specimen has walls already (is it a test in progress? use --resume)");
@@ -121,7 +123,10 @@ ShearProgress start_direct_shear(Model& m, const DirectShear& spec) {
   top.servo.active = true;
   top.servo.target_stress = spec.normal_stress;
   top.servo.relaxation = 0.2;
-  top.servo.integral_gain = 2e-3; // the drift follows the dilation within ~500 steps
+  top.servo.integral_gain = 2e-3; // the drift takes up what the feed-forward leaves
+  // The platen rides with the block (a dead load), keeping a tenth of the proportional servo
+  // to damp the block's bounce between it and the joint.
+  top.servo.follow = 0.9;
   top.area = size.x() * size.y();
   m.walls.push_back(top);
   for (Wall& w : m.walls) {
@@ -186,22 +191,30 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
     if (s.phase == Phase::consolidate) {
       step(m);
       ++s.phase_steps;
-      // Judged on the mean over windows of 100 steps (the platen and the block oscillate a
-      // little about the target), and the unbalanced force ratio at the window's end.
+      // Judged on the means over windows of 100 steps (the platen and the block oscillate a
+      // little about the target) of the stress on the platen and of the stress the joint
+      // carries, which differ while the block still bounces, and on the unbalanced force
+      // ratio at the window's end.
       constexpr int window = 100;
       s.window_stress += top.normal_stress();
+      s.window_joint_stress += read_shear_box(m, s).normal_stress;
       bool settled = false;
       if (s.phase_steps % window == 0) {
-        const double mean = s.window_stress / window;
-        s.window_stress = 0.0;
-        settled = std::abs(mean - spec.normal_stress) <
-                      spec.consolidation_tolerance * spec.normal_stress &&
+        const double tolerance = spec.consolidation_tolerance * spec.normal_stress;
+        const double platen = s.window_stress / window, joint = s.window_joint_stress / window;
+        s.window_stress = s.window_joint_stress = 0.0;
+        settled = std::abs(platen - spec.normal_stress) < tolerance &&
+                  std::abs(joint - spec.normal_stress) < tolerance &&
                   unbalanced_force_ratio(m) < spec.equilibrium_ratio;
       }
       if (settled) {
         s.phase = Phase::shear;
         s.phase_steps = 0;
         s.velocity = shear_velocity(m, spec);
+        // An S-shaped start over the ramp displacement d covers d in 2d / (v dt) steps.
+        const double ramp =
+            spec.ramp_displacement > 0.0 ? spec.ramp_displacement : 0.5 * mean_radius(m.particles);
+        s.ramp_steps = std::max<int64_t>(1, std::llround(2.0 * ramp / (s.velocity * m.dt)));
         s.shear_start_time = m.time;
         s.upper_start_x = wall_named(m, "upper x-").point.x();
         s.platen_start_z = top.point.z();
@@ -229,17 +242,30 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
       const double dn = top.point.z() - s.platen_start_z;
       top.area = contact_area(s, ds);
       top.servo.target_stress = target_normal_stress(spec, s, dn);
-      // The upper half speeds up over the first steps: a sudden start shakes the block and the
-      // platen lags the first dilation, which shows as a false early peak.
-      const double speed =
-          s.velocity * std::min(1.0, static_cast<double>(s.phase_steps + 1) / spec.ramp_steps);
+      // The upper half speeds up smoothly (no jerk): a sudden start shakes the block, and the
+      // block's inertia while it speeds up shows as a false early peak. The shorter the
+      // start-up, the larger that error (it goes as v^2 / ramp), so the peak of a test that
+      // is quasi-static hardly changes when the velocity is halved.
+      const double ramped =
+          std::min(1.0, static_cast<double>(s.phase_steps + 1) / static_cast<double>(s.ramp_steps));
+      const double speed = s.velocity * 0.5 * (1.0 - std::cos(std::numbers::pi * ramped));
       for (Wall& w : m.walls)
         if (is_upper_side(w.name)) w.velocity = Vec3(speed, 0.0, 0.0);
-      m.frame_velocity_above = Vec3(speed, 0.0, 0.0);
+      // The upper block is damped in the frame of its box: the walls along x, the platen
+      // along z, so that neither the shear nor the dilation is resisted by the damping.
+      m.frame_velocity_above = Vec3(speed, 0.0, top.velocity.z());
       step(m);
       ++s.phase_steps;
-      const ShearRow now = read_shear_box(m, s);
+      ShearRow now = read_shear_box(m, s);
+      s.row_sums[0] += now.shear_displacement, s.row_sums[1] += now.normal_displacement;
+      s.row_sums[2] += now.shear_stress, s.row_sums[3] += now.normal_stress;
+      ++s.row_steps;
       if (now.shear_displacement >= s.rows_done * row_step * (1.0 - 1e-12)) {
+        const double n = static_cast<double>(s.row_steps);
+        now.shear_displacement = s.row_sums[0] / n, now.normal_displacement = s.row_sums[1] / n;
+        now.shear_stress = s.row_sums[2] / n, now.normal_stress = s.row_sums[3] / n;
+        s.row_sums = {};
+        s.row_steps = 0;
         s.rows.push_back(now);
         ++s.rows_done;
         if (events.row) events.row(now);

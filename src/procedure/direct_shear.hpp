@@ -7,6 +7,7 @@
 // Stresses are over the area the two halves still share, (L - ds) W (the corrected area), and
 // come from the forces of the smooth joints on the upper block: with joint-side checking they
 // are the whole load between the blocks.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -25,13 +26,15 @@ struct DirectShear {
   double gap = 0.0;                      // m between the halves around the joint's height range;
                                          // 0: the mean particle radius
   int rows = 400;                        // curve rows over the shear phase
-  int64_t ramp_steps = 5000;             // steps over which the upper half reaches its velocity
+  double ramp_displacement = 0.0;        // m of shear over which the upper half reaches its
+                                         // velocity; 0: half the mean particle radius
   double consolidation_tolerance = 0.01; // relative error of sigma_n to end consolidation
   double equilibrium_ratio = 1e-2;       // and the unbalanced force ratio
   int64_t max_consolidation_steps = 200000;
 };
 
-// One row of the shear curve (SI units).
+// One row of the shear curve (SI units). Displacements and stresses are the means over the
+// steps since the previous row; counts are those at the row's step.
 struct ShearRow {
   double time = 0.0;                // s since the shear phase began
   double shear_displacement = 0.0;  // m
@@ -46,15 +49,23 @@ struct ShearRow {
 // run resumed from a checkpoint continues as the uninterrupted one.
 struct ShearProgress {
   enum class Phase { consolidate = 0, shear = 1, done = 2 } phase = Phase::consolidate;
-  int64_t phase_steps = 0;       // steps in the current phase
-  double window_stress = 0.0;    // sum of sigma_n over the current 100-step consolidation window
-  double velocity = 0.0;         // m/s of the upper half (fixed when shear begins)
-  double shear_start_time = 0.0; // s
-  double upper_start_x = 0.0;    // m, the upper half's x- wall when shear began
-  double platen_start_z = 0.0;   // m
+  int64_t phase_steps = 0;                // steps in the current phase
+  double window_stress = 0.0;             // sum of the platen's sigma_n over the current 100-step
+                                          // consolidation window
+  double window_joint_stress = 0.0;       // and of the joint's
+  double velocity = 0.0;                  // m/s of the upper half (fixed when shear begins)
+  int64_t ramp_steps = 1;                 // steps of the start-up (fixed when shear begins)
+  double shear_start_time = 0.0;          // s
+  double upper_start_x = 0.0;             // m, the upper half's x- wall when shear began
+  double platen_start_z = 0.0;            // m
   double lower_length = 0.0, width = 0.0; // m, the box's inner size in plan
   int64_t cracks_before = 0;              // cracks present when the test began
   int rows_done = 0;                      // curve rows recorded
+  // Sums of ds, dn, tau and sigma_n over the steps since the last row: a row holds their
+  // means, as a logger that averages between samples, so the block's small vibration does
+  // not show as noise on the curve.
+  std::array<double, 4> row_sums{};
+  int64_t row_steps = 0;
   std::vector<ShearRow> rows;
 };
 

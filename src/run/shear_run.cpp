@@ -40,7 +40,7 @@ json options_json(const ShearRunOptions& o, bool series) {
           {"step_displacement_m", t.step_displacement},
           {"gap_m", t.gap},
           {"rows", t.rows},
-          {"ramp_steps", t.ramp_steps},
+          {"ramp_displacement_m", t.ramp_displacement},
           {"consolidation_tolerance", t.consolidation_tolerance},
           {"equilibrium_ratio", t.equilibrium_ratio},
           {"max_consolidation_steps", t.max_consolidation_steps},
@@ -62,7 +62,7 @@ ShearRunOptions options_from(const json& j, const fs::path& file) {
     t.step_displacement = j.at("step_displacement_m").get<double>();
     t.gap = j.at("gap_m").get<double>();
     t.rows = j.at("rows").get<int>();
-    t.ramp_steps = j.at("ramp_steps").get<int64_t>();
+    t.ramp_displacement = j.at("ramp_displacement_m").get<double>();
     t.consolidation_tolerance = j.at("consolidation_tolerance").get<double>();
     t.equilibrium_ratio = j.at("equilibrium_ratio").get<double>();
     t.max_consolidation_steps = j.at("max_consolidation_steps").get<int64_t>();
@@ -121,7 +121,11 @@ json progress_json(const ShearProgress& s) {
   return {{"phase", static_cast<int>(s.phase)},
           {"phase_steps", s.phase_steps},
           {"window_stress_pa", s.window_stress},
+          {"window_joint_stress_pa", s.window_joint_stress},
+          {"row_sums", s.row_sums},
+          {"row_steps", s.row_steps},
           {"velocity_m_per_s", s.velocity},
+          {"ramp_steps", s.ramp_steps},
           {"shear_start_time_s", s.shear_start_time},
           {"upper_start_x_m", s.upper_start_x},
           {"platen_start_z_m", s.platen_start_z},
@@ -140,7 +144,11 @@ ShearProgress progress_from(const json& j, const fs::path& file) {
     s.phase = static_cast<ShearProgress::Phase>(phase);
     s.phase_steps = j.at("phase_steps").get<int64_t>();
     s.window_stress = j.at("window_stress_pa").get<double>();
+    s.window_joint_stress = j.at("window_joint_stress_pa").get<double>();
+    s.row_sums = j.at("row_sums").get<std::array<double, 4>>();
+    s.row_steps = j.at("row_steps").get<int64_t>();
     s.velocity = j.at("velocity_m_per_s").get<double>();
+    s.ramp_steps = j.at("ramp_steps").get<int64_t>();
     s.shear_start_time = j.at("shear_start_time_s").get<double>();
     s.upper_start_x = j.at("upper_start_x_m").get<double>();
     s.platen_start_z = j.at("platen_start_z_m").get<double>();

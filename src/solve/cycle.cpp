@@ -45,6 +45,7 @@ void update_servos(Model& m) {
                                  w.servo.max_speed);
       speed += w.servo.drift;
     }
+    speed += w.servo.follow * w.contact_speed;
     speed = std::clamp(speed, -w.servo.max_speed, w.servo.max_speed);
     // Moving along the normal compresses the particles.
     w.velocity = speed * w.normal;
@@ -242,6 +243,7 @@ private:
     for (Wall& w : m_.walls) {
       w.force.setZero();
       w.contact_stiffness = 0.0;
+      w.contact_speed = 0.0;
       w.contacts = 0;
     }
     // Sums in the fixed order of the contact list.
@@ -249,8 +251,11 @@ private:
       Wall& w = m_.walls[c.wall];
       w.force -= c.force;
       w.contact_stiffness += c.stiffness;
+      w.contact_speed += c.stiffness * p_.v[c.particle].dot(w.normal);
       w.contacts += c.stiffness > 0.0 ? 1 : 0;
     }
+    for (Wall& w : m_.walls)
+      if (w.contact_stiffness > 0.0) w.contact_speed /= w.contact_stiffness;
     update_servos(m_);
     for (Wall& w : m_.walls) w.point += w.velocity * dt_;
 
