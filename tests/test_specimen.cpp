@@ -161,6 +161,22 @@ TEST(Genesis, PorosityCoordinationLockedInStress) {
   EXPECT_LE(g.report.max_bond_gap, g.spec.bond_gap * g.spec.rmin);
 }
 
+// The jamming porosity must not depend on the packing's size: a box of 19 grains across
+// (7,600 particles) against the 12 mm one (11 across). Under a heavy damping while packing the
+// larger boxes jammed looser (core porosity 0.363 at 12 mm, 0.368 for 50,000 particles).
+TEST(Genesis, PorosityIndependentOfSize) {
+  const GenesisBox& g = genesis_box();
+  const MaterialFile mat = read_material_file(sample_material);
+  SpecimenSpec s = g.spec;
+  s.size = Vec3(20e-3, 20e-3, 20e-3);
+  SpecimenReport r;
+  make_specimen(mat.material, s, &r);
+  ASSERT_GT(r.particles, 7000u);
+  EXPECT_NEAR(r.porosity, s.porosity, 0.005);
+  EXPECT_NEAR(r.porosity, g.report.porosity, 0.003);
+  EXPECT_NEAR(r.locked_in_stress_pa, s.isotropic_stress, 0.2 * s.isotropic_stress);
+}
+
 TEST(Genesis, SameSpecimenWhateverTheThreadCount) {
   const MaterialFile mat = read_material_file(sample_material);
   SpecimenSpec s = small_cylinder();
