@@ -140,6 +140,7 @@ Model make_specimen(const Material& material, const SpecimenSpec& spec, Specimen
   pack.porosity = spec.porosity;
   pack.seed = spec.seed;
   pack.isotropic_stress = spec.isotropic_stress;
+  pack.damping = spec.packing_damping;
   pack.floater_gap = spec.bond_gap * spec.rmin; // rattlers held by bonds stay
   PackingReport packed;
   Model m = pack_box(material, pack, &packed, progress);

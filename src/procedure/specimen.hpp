@@ -27,6 +27,7 @@ struct SpecimenSpec {
   double porosity = 0.36;             // target
   double isotropic_stress = 1e5;      // Pa, locked-in before bonding
   double bond_gap = 0.5;              // gap tolerance as a fraction of rmin
+  double packing_damping = 0.4;       // local damping while packing (BoxPacking::damping)
   uint64_t seed = 1;
   int relax_steps = 2000; // most steps of the relaxation once walls are gone
 };
