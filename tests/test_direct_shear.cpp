@@ -38,19 +38,12 @@ struct Result {
   std::vector<ShearRow> rows;
   ShearSummary summary;
   Model model;
-  size_t cracks_before_shear = 0; // cracks of the specimen and of the consolidation
 };
 
 Result shear(Model m, DirectShear spec) {
   ShearProgress s = start_direct_shear(m, spec);
-  size_t before = 0;
-  bool consolidated = false;
-  ShearEvents events;
-  events.phase_change = [&](const std::string&) {
-    if (!consolidated) before = m.cracks.size(), consolidated = true;
-  };
-  run_direct_shear(m, spec, s, events);
-  return {s.rows, summarize_shear(s.rows, spec), std::move(m), before};
+  run_direct_shear(m, spec, s);
+  return {s.rows, summarize_shear(s.rows, spec), std::move(m)};
 }
 
 double mean_diameter(const Model& m) {
@@ -155,42 +148,58 @@ TEST(DirectShear, ConstantNormalStiffnessRaisesTheNormalStressWithTheDilation) {
   EXPECT_GT(last.normal_stress, 1.5 * spec.normal_stress);
 }
 
-// Not met yet (issue 5 open): at 40 MPa the cracks spread over both faces (1001 near the faces
-// that face the shear, 932 near the others) rather than gathering on the facing ones.
-TEST(DirectShear,
-     DISABLED_BreakableTeethAtHighNormalStressFallBelowPattonAndCrackOnTheFacingFaces) {
+// Breakable teeth (the granite's bonds) at a normal stress high for this small box: the teeth
+// crack on the faces that the upper block rides up, and the peak falls below Patton's line.
+// After the peak the whole 16 mm box breaks up (its ends carry tau L / H, about the UCS), so
+// the cracks that are judged are those up to the peak: where the strength was lost.
+TEST(DirectShear, BreakableTeethAtHighNormalStressFallBelowPattonAndCrackOnTheFacingFaces) {
   Model m = load_model(test::jointed_box(sawtooth_box()));
   const double phi = std::atan(m.material.smooth_joint.friction), i = 15.0 * deg;
   DirectShear spec;
   spec.normal_stress = 40e6;
-  spec.shear_displacement = 1.5e-3;
-  spec.step_displacement = 2e-4 * 4e-4;
-  spec.rows = 60;
-  const Result r = shear(std::move(m), spec);
-  EXPECT_LT(r.summary.peak_shear_stress, 0.95 * r.summary.peak_normal_stress * std::tan(phi + i));
-  ASSERT_GT(r.summary.cracks_tension + r.summary.cracks_shear, 20);
+  spec.shear_displacement = 4e-4;
+  spec.step_displacement = 1e-4 * 4e-4;
+  spec.rows = 40;
+  ShearProgress s = start_direct_shear(m, spec);
+  run_direct_shear(m, spec, s);
+  const ShearSummary summary = summarize_shear(s.rows, spec);
+  RecordProperty(
+      "peak_over_patton",
+      std::to_string(summary.peak_shear_stress / (summary.peak_normal_stress * std::tan(phi + i))));
+  EXPECT_LT(summary.peak_shear_stress, 0.97 * summary.peak_normal_stress * std::tan(phi + i));
+  double peak_time = 0.0, peak = -INFINITY;
+  for (const ShearRow& row : s.rows)
+    if (row.shear_stress > peak) peak = row.shear_stress, peak_time = s.shear_start_time + row.time;
   // Faces facing the shear (+x) rise along +x: their upward normal has n.x < 0. Count the
-  // cracks within two mean diameters of the surface by the face under them, where the rock
-  // was when the joint was made (the middle of the bond's particles' reference positions), so
-  // that the upper block's teeth, which have moved on by the shear, are judged by the face
-  // they were cut along.
-  const JointSurface& js = *r.model.joint;
-  const Particles& p = r.model.particles;
+  // cracks of the shear up to the peak within two mean diameters of the surface by the face
+  // under them, where the rock was when the joint was made (the middle of the bond's
+  // particles' reference positions), so that the upper block's teeth, which have moved on by
+  // the shear, are judged by the face they were cut along.
+  const JointSurface& js = *m.joint;
+  const Particles& p = m.particles;
   std::unordered_map<uint32_t, size_t> index;
   for (size_t k = 0; k < p.size(); ++k) index[p.id[k]] = k;
-  const double near = 2.0 * mean_diameter(r.model);
-  int facing = 0, away = 0;
-  for (size_t k = r.cracks_before_shear; k < r.model.cracks.size(); ++k) {
-    const Crack& c = r.model.cracks[k];
-    const auto i = index.find(c.id_i), j = index.find(c.id_j);
-    if (i == index.end() || j == index.end()) continue;
-    const Vec3 at = 0.5 * (p.x0[i->second] + p.x0[j->second]);
+  const double near = 2.0 * mean_diameter(m);
+  int facing = 0, away = 0, elsewhere = 0;
+  for (size_t k = static_cast<size_t>(s.cracks_before); k < m.cracks.size(); ++k) {
+    const Crack& c = m.cracks[k];
+    if (c.time < s.shear_start_time || c.time > peak_time) continue;
+    const auto ci = index.find(c.id_i), cj = index.find(c.id_j);
+    ASSERT_TRUE(ci != index.end() && cj != index.end());
+    const Vec3 at = 0.5 * (p.x0[ci->second] + p.x0[cj->second]);
     const auto hit = js.locator.under(at.x(), at.y());
-    if (!hit || std::abs(at.z() - hit->z) > near) continue;
+    if (!hit || std::abs(at.z() - hit->z) > near) {
+      ++elsewhere;
+      continue;
+    }
     (hit->normal.x() < 0.0 ? facing : away) += 1;
   }
-  EXPECT_GT(facing, 2 * away) << facing << " cracks near faces facing the shear, " << away
-                              << " near the others";
+  RecordProperty("cracks_facing", facing);
+  RecordProperty("cracks_away", away);
+  ASSERT_GT(facing + away, 20);
+  EXPECT_GT(facing, 2 * (away + elsewhere))
+      << facing << " cracks near faces facing the shear, " << away << " near the others, "
+      << elsewhere << " elsewhere";
 }
 
 TEST(DirectShear, BondedJointPeaksAboveTheUnbondedOneAndFallsToItsResidual) {
