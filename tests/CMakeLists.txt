@@ -7,5 +7,8 @@ foreach(src ${RJ_TESTS})
   target_link_libraries(${name} PRIVATE rockjoint rockjoint_render rockjoint_cli GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE RJ_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
                                              RJ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # ctest runs one test per core (-j nproc): each on one thread, since OpenMP threads that
+  # outnumber the cores stall at every barrier. Tests of thread independence set their own.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+                       ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
