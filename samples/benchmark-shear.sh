@@ -2,9 +2,10 @@
 # Times a direct shear test of a 20,000-particle jointed granite box to 5 mm of shear at the
 # default (quasi-static) velocity: the speed figure of the direct shear.
 # Usage: samples/benchmark-shear.sh [OUT_DIR] [RUNS]   (default out/benchmark-shear, 3 runs)
-# The specimen (88 x 44 x 44 mm, rmin 0.8 mm, a 15 deg saw-tooth of 20 mm wavelength at
-# mid-height) is made once and kept. Each run's wall time comes from /usr/bin/time -v; the
-# median is printed at the end. Run it on a quiet machine: the figure is the wall time.
+# The specimen (110 x 55 x 55 mm, the size of a lab shear box, rmin 1 mm, a 15 deg saw-tooth of
+# 20 mm wavelength at mid-height) is made once and kept. Each run's wall time comes from
+# /usr/bin/time -v; the median is printed at the end. Run it on a quiet machine: the figure is
+# the wall time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/benchmark-shear}
@@ -17,7 +18,7 @@ mkdir -p "$out"
 if [ ! -f "$out/specimen.vtp" ]; then
   $bin/rj-import --synthetic sawtooth --angle 15deg --wavelength 20mm --size 120mm,60mm \
     --resolution 1mm -o "$out/sawtooth.vtp" --report "$out/sawtooth.json"
-  $bin/rj-specimen --shape box --size 88mm,44mm,44mm --rmin 0.8mm --seed 1 \
+  $bin/rj-specimen --shape box --size 110mm,55mm,55mm --rmin 1mm --seed 1 \
     --material samples/calibration/granite-calibrated.ini --joint "$out/sawtooth.vtp" \
     -o "$out/specimen.vtp" --summary "$out/specimen.json"
 fi
