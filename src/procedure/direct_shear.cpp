@@ -70,6 +70,17 @@ double shear_velocity(const Model& m, const DirectShear& spec) {
   return per_step / m.dt;
 }
 
+int64_t shear_steps_left(const Model& m, const DirectShear& spec, const ShearProgress& s) {
+  if (s.phase != ShearProgress::Phase::shear || !(s.velocity > 0.0)) return 0;
+  const double per_step = s.velocity * m.dt;
+  // The smooth start covers half the distance full speed would in its steps.
+  const double start_up = 0.5 * per_step * static_cast<double>(s.ramp_steps);
+  const int64_t starting = std::max<int64_t>(0, s.ramp_steps - s.phase_steps);
+  const double ds = wall_named(m, "upper x-").point.x() - s.upper_start_x;
+  const double full = spec.shear_displacement - std::max(ds, starting > 0 ? start_up : ds);
+  return starting + static_cast<int64_t>(std::max(0.0, full) / per_step);
+}
+
 ShearProgress start_direct_shear(Model& m, const DirectShear& spec) {
   check(std::isfinite(spec.normal_stress) && spec.normal_stress > 0.0,
         "the normal stress must be positive");

@@ -107,4 +107,8 @@ ShearSummary summarize_shear(const std::vector<ShearRow>& rows, const DirectShea
 // Velocity the test uses for the model's time step (m/s).
 double shear_velocity(const Model& m, const DirectShear& spec);
 
+// Time steps the shear phase still needs (for the estimate of the time left): the rest of
+// the smooth start, then the rest of the shear at full speed.
+int64_t shear_steps_left(const Model& m, const DirectShear& spec, const ShearProgress& s);
+
 } // namespace rj

@@ -321,8 +321,9 @@ bool run_member(const fs::path& dir, const ShearRunOptions& o, Budget& budget, c
 
   ShearEvents ev;
   auto last_print = Clock::now();
-  const auto began = Clock::now();
-  const double ds_began = s.rows.empty() ? 0.0 : s.rows.back().shear_displacement;
+  // The time left is the steps left at the shear phase's pace so far in this process.
+  auto shear_began = Clock::now();
+  int64_t shear_step_began = -1;
   bool stopped = false;
   ev.phase_change = [&](const std::string& what) {
     if (log) log(tag + what);
@@ -350,10 +351,12 @@ bool run_member(const fs::path& dir, const ShearRunOptions& o, Budget& budget, c
                       r.normal_stress / 1e6, spec.normal_stress / 1e6,
                       static_cast<long>(model.step));
       } else {
-        const double elapsed = std::chrono::duration<double>(Clock::now() - began).count();
-        const double done = r.shear_displacement - ds_began;
-        const double eta =
-            done > 0 ? elapsed * (spec.shear_displacement - r.shear_displacement) / done : NAN;
+        if (shear_step_began < 0) shear_step_began = model.step, shear_began = Clock::now();
+        const double elapsed = std::chrono::duration<double>(Clock::now() - shear_began).count();
+        const int64_t done = model.step - shear_step_began;
+        const double eta = done > 0 ? elapsed / static_cast<double>(done) *
+                                          static_cast<double>(shear_steps_left(model, spec, p))
+                                    : NAN;
         std::snprintf(line, sizeof line,
                       "shear %.3f / %.3f mm, tau %.3f MPa, sigma_n %.3f MPa, cracks %ld (on joint "
                       "%ld), left %s",
