@@ -156,7 +156,11 @@ ShearProgress start_direct_shear(Model& m, const DirectShear& spec) {
   return s;
 }
 
-ShearRow read_shear_box(const Model& m, const ShearProgress& s) {
+namespace {
+
+// Displacements and stresses of the box at this step (the part of a reading that is needed
+// at every step: the curve's means and the consolidation's windows).
+ShearRow read_stresses(const Model& m, const ShearProgress& s) {
   ShearRow r;
   const bool shearing = s.phase != ShearProgress::Phase::consolidate;
   const Wall& top = wall_named(m, "top");
@@ -178,6 +182,13 @@ ShearRow read_shear_box(const Model& m, const ShearProgress& s) {
   }
   r.shear_stress = -across.x() / area;
   r.normal_stress = across.z() / area;
+  return r;
+}
+
+} // namespace
+
+ShearRow read_shear_box(const Model& m, const ShearProgress& s) {
+  ShearRow r = read_stresses(m, s);
   for (size_t k = static_cast<size_t>(s.cracks_before); k < m.cracks.size(); ++k) {
     const Crack& c = m.cracks[k];
     r.cracks_tension += c.mode == CrackMode::tension;
@@ -208,7 +219,7 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
       // ratio at the window's end.
       constexpr int window = 100;
       s.window_stress += top.normal_stress();
-      s.window_joint_stress += read_shear_box(m, s).normal_stress;
+      s.window_joint_stress += read_stresses(m, s).normal_stress;
       bool settled = false;
       if (s.phase_steps % window == 0) {
         const double tolerance = spec.consolidation_tolerance * spec.normal_stress;
@@ -267,11 +278,13 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
       m.frame_velocity_above = Vec3(speed, 0.0, top.velocity.z());
       step(m);
       ++s.phase_steps;
-      ShearRow now = read_shear_box(m, s);
-      s.row_sums[0] += now.shear_displacement, s.row_sums[1] += now.normal_displacement;
-      s.row_sums[2] += now.shear_stress, s.row_sums[3] += now.normal_stress;
+      const ShearRow at = read_stresses(m, s);
+      s.row_sums[0] += at.shear_displacement, s.row_sums[1] += at.normal_displacement;
+      s.row_sums[2] += at.shear_stress, s.row_sums[3] += at.normal_stress;
       ++s.row_steps;
-      if (now.shear_displacement >= s.rows_done * row_step * (1.0 - 1e-12)) {
+      if (at.shear_displacement >= s.rows_done * row_step * (1.0 - 1e-12)) {
+        // The counts (cracks, joint states) only when a row is recorded.
+        ShearRow now = read_shear_box(m, s);
         const double n = static_cast<double>(s.row_steps);
         now.shear_displacement = s.row_sums[0] / n, now.normal_displacement = s.row_sums[1] / n;
         now.shear_stress = s.row_sums[2] / n, now.normal_stress = s.row_sums[3] / n;
