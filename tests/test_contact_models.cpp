@@ -83,6 +83,39 @@ TEST(LinearContact, WallForceIsStiffnessTimesOverlap) {
   EXPECT_NEAR(m.walls[0].normal_stress(), kn * overlap, 1e-12 * kn * overlap);
 }
 
+// A curved jaw (radius Rj about an axis along y through (0, 0, Rj)) pushes a ball touching
+// it off its apex along the radius through the ball, by kn times the overlap.
+TEST(LinearContact, JawForceIsRadialStiffnessTimesOverlap) {
+  Material mat = test::stiff_rock();
+  const double r = 1e-3, overlap = 2e-6, jaw_radius = 15e-3, angle = 0.3;
+  const Wall jaw = Wall::jaw("jaw", Vec3::Zero(), Vec3::UnitZ(), Vec3::UnitY(), jaw_radius, 0.5);
+  const Vec3 axis(0, 0, jaw_radius);
+  const Vec3 inward(-std::sin(angle), 0, std::cos(angle)); // from the surface to the axis
+  const Vec3 centre = axis - (jaw_radius - r + overlap) * inward;
+  EXPECT_NEAR(jaw.distance(centre), r - overlap, 1e-15);
+  EXPECT_NEAR((jaw.normal_at(centre) - inward).norm(), 0.0, 1e-12);
+  EXPECT_TRUE(jaw.covers(centre));
+  // Beyond the arc (0.5 rad either side of the apex) the jaw is open.
+  EXPECT_FALSE(jaw.covers(axis + jaw_radius * Vec3(std::sin(0.6), 0, -std::cos(0.6))));
+  EXPECT_TRUE(jaw.covers(axis + jaw_radius * Vec3(std::sin(-0.45), 0, -std::cos(-0.45))));
+
+  Model m;
+  m.material = mat;
+  m.particles.add(centre, r, mat.density);
+  m.particles.flags[0] |= fixed_motion;
+  m.walls.push_back(jaw);
+  m.walls[0].area = 1.0;
+  m.auto_timestep = false;
+  m.dt = 1e-9;
+  step(m);
+  const double kn = pi * r * r * mat.contact.modulus / r;
+  const Vec3 f = m.particles.f[0];
+  EXPECT_NEAR(f.dot(inward), kn * overlap, 1e-9 * kn * overlap);
+  EXPECT_NEAR((f - f.dot(inward) * inward).norm(), 0.0, 1e-9 * kn * overlap);
+  // The jaw reports the force's component along its own normal (the loading direction).
+  EXPECT_NEAR(m.walls[0].normal_stress(), kn * overlap * std::cos(angle), 1e-9 * kn * overlap);
+}
+
 namespace {
 
 struct BondCase {

@@ -148,6 +148,33 @@ TEST(Restart, SaveLoadContinuesBitForBit) {
   expect_identical(straight, loaded);
 }
 
+// The same with the top platen a curved jaw (the Brazilian test's): its radius and arc are
+// part of the state.
+TEST(Restart, CurvedJawSavesAndContinuesBitForBit) {
+  Model straight = bonded_packing();
+  for (Wall& w : straight.walls)
+    if (w.normal.z() < -0.5) {
+      Wall jaw =
+          Wall::jaw(w.name, Vec3(0.013, 0.013, w.point.z()), w.normal, Vec3::UnitY(), 0.04, 0.3);
+      jaw.velocity = w.velocity, jaw.area = w.area;
+      w = jaw;
+    }
+  invalidate_neighbors(straight);
+  Model resumed = straight;
+  cycle(straight, 1600);
+  cycle(resumed, 800);
+  const auto file = temp_dir() / "restart-jaw.vtp";
+  save_model(file, resumed);
+  Model loaded = load_model(file);
+  ASSERT_EQ(loaded.walls.size(), straight.walls.size());
+  for (size_t w = 0; w < loaded.walls.size(); ++w) {
+    EXPECT_EQ(loaded.walls[w].jaw_radius, straight.walls[w].jaw_radius);
+    EXPECT_EQ(loaded.walls[w].jaw_half_angle, straight.walls[w].jaw_half_angle);
+  }
+  cycle(loaded, 800);
+  expect_identical(straight, loaded);
+}
+
 TEST(StateFile, BadFilesGiveOneClearError) {
   const auto dir = temp_dir();
   Model m = bonded_packing();

@@ -216,6 +216,12 @@ vtk::PolyData model_to_polydata(const Model& m) {
   for (const Wall& x : m.walls) servo_follow.push_back(x.servo.follow);
   w.field("wall_servo_follow", servo_follow);
   w.field("wall_finite", finite);
+  std::vector<double> jaw;
+  for (const Wall& x : m.walls) {
+    jaw.push_back(x.jaw_radius);
+    jaw.push_back(x.jaw_half_angle);
+  }
+  w.field("wall_jaw_radius_m_half_angle_rad", jaw, 2);
   w.field("wall_contact_stiffness_N_per_m", stiff);
   w.field("wall_contacts", contacts);
 
@@ -416,6 +422,10 @@ Model model_from_polydata(const vtk::PolyData& d, const std::string& what) {
     }
     if (d.find_field_array("wall_servo_follow"))
       x.servo.follow = r.field<double>("wall_servo_follow", nw)[k];
+    if (d.find_field_array("wall_jaw_radius_m_half_angle_rad")) {
+      const auto& jaw = r.field<double>("wall_jaw_radius_m_half_angle_rad", nw, 2);
+      x.jaw_radius = jaw[2 * k], x.jaw_half_angle = jaw[2 * k + 1];
+    }
     x.contacts = static_cast<int>(contacts[k]);
     m.walls.push_back(x);
   }

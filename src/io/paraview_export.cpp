@@ -211,11 +211,27 @@ vtk::PolyData walls_polydata(const Model& m) {
       hu = hv = half;
     }
     const int64_t first = static_cast<int64_t>(d.point_count());
-    put(d.points, c - hu * u - hv * v);
-    put(d.points, c + hu * u - hv * v);
-    put(d.points, c + hu * u + hv * v);
-    put(d.points, c - hu * u + hv * v);
-    for (int s = 0; s < 4; ++s) d.polys.connectivity.push_back(first + s);
+    if (w.curved()) {
+      // A jaw: one polygon along its arc on one end and back on the other; it projects on
+      // the apex's tangent plane as a rectangle, which ParaView triangulates cleanly.
+      const Vec3 axis_centre = w.point + w.jaw_radius * w.normal;
+      const double length = w.finite ? w.half_u : 0.5 * half;
+      const Vec3 mid = axis_centre + (centre - axis_centre).dot(w.axis_u) * w.axis_u;
+      const int arc = 24;
+      for (int end = -1; end <= 1; end += 2)
+        for (int s = 0; s <= arc; ++s) {
+          const double t = -end * w.jaw_half_angle * (2.0 * s / arc - 1.0);
+          put(d.points, mid + end * length * w.axis_u +
+                            w.jaw_radius * (std::sin(t) * w.axis_v() - std::cos(t) * w.normal));
+        }
+      for (int s = 0; s < 2 * (arc + 1); ++s) d.polys.connectivity.push_back(first + s);
+    } else {
+      put(d.points, c - hu * u - hv * v);
+      put(d.points, c + hu * u - hv * v);
+      put(d.points, c + hu * u + hv * v);
+      put(d.points, c - hu * u + hv * v);
+      for (int s = 0; s < 4; ++s) d.polys.connectivity.push_back(first + s);
+    }
     d.polys.offsets.push_back(static_cast<int64_t>(d.polys.connectivity.size()));
     put(normal, w.normal);
     put(force, w.force);

@@ -4,7 +4,36 @@
 
 namespace rj {
 
+namespace {
+
+// Offset of p from a jaw's axis, perpendicular to it.
+Vec3 from_axis(const Wall& w, const Vec3& p) {
+  const Vec3 d = p - (w.point + w.jaw_radius * w.normal);
+  return d - d.dot(w.axis_u) * w.axis_u;
+}
+
+} // namespace
+
+double Wall::distance(const Vec3& p) const {
+  if (!curved()) return (p - point).dot(normal);
+  return jaw_radius - from_axis(*this, p).norm();
+}
+
+Vec3 Wall::normal_at(const Vec3& p) const {
+  if (!curved()) return normal;
+  const Vec3 d = from_axis(*this, p);
+  const double n = d.norm();
+  return n > 0.0 ? Vec3(-d / n) : normal;
+}
+
 bool Wall::covers(const Vec3& p, double margin) const {
+  if (curved()) {
+    // Angle of p about the axis, from the apex: within the arc widened by the margin.
+    const Vec3 d = from_axis(*this, p);
+    const double angle = std::atan2(d.dot(axis_v()), -d.dot(normal));
+    if (std::abs(angle) > jaw_half_angle + margin / jaw_radius) return false;
+    return !finite || std::abs((p - point).dot(axis_u)) <= half_u + margin;
+  }
   if (!finite) return true;
   const Vec3 d = p - point;
   return std::abs(d.dot(axis_u)) <= half_u + margin && std::abs(d.dot(axis_v())) <= half_v + margin;
@@ -31,6 +60,18 @@ Wall Wall::rectangle(std::string name, const Vec3& centre, const Vec3& normal, c
   w.half_u = half_u;
   w.half_v = half_v;
   w.area = 4.0 * half_u * half_v;
+  return w;
+}
+
+Wall Wall::jaw(std::string name, const Vec3& apex, const Vec3& normal, const Vec3& axis,
+               double radius, double half_angle) {
+  Wall w;
+  w.name = std::move(name);
+  w.point = apex;
+  w.normal = normal.normalized();
+  w.axis_u = (axis - axis.dot(w.normal) * w.normal).normalized();
+  w.jaw_radius = radius;
+  w.jaw_half_angle = half_angle;
   return w;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
-// Planar rigid walls: infinite planes or finite rectangles, moved kinematically or by a
-// stress servo. Particles touch a wall on the side its normal points to.
+// Rigid walls: infinite planes, finite rectangles, or the curved jaws of a Brazilian test,
+// moved kinematically or by a stress servo. Particles touch a wall on the side its normal
+// points to.
 #include <string>
 
 #include "model/vec.hpp"
@@ -35,6 +36,11 @@ struct Wall {
   double half_u = 0.0, half_v = 0.0; // half sizes of the rectangle (m)
   double area = 0.0;                 // m2 over which the servo measures stress (rectangle: its own)
   double friction = 0.0;             // Coulomb coefficient of ball-wall contacts
+  // Curved jaw: a concave circular cylinder of this radius (m) whose apex is `point`, with
+  // `normal` its normal there; its axis runs along axis_u through point + jaw_radius * normal,
+  // and it spans jaw_half_angle (rad) either side of the apex. 0: flat.
+  double jaw_radius = 0.0;
+  double jaw_half_angle = 0.0;
   StressServo servo;
 
   // Results of the last step (sums over its contacts in a fixed order).
@@ -44,10 +50,14 @@ struct Wall {
                                   // along the normal (m/s)
   int contacts = 0;
 
+  bool curved() const { return jaw_radius > 0.0; }
   Vec3 axis_v() const { return normal.cross(axis_u); }
-  // Signed distance of a point from the plane (positive on the particles' side).
-  double distance(const Vec3& p) const { return (p - point).dot(normal); }
-  // Whether the projection of p on the plane lies within the rectangle (always for planes).
+  // Signed distance of a point from the surface (positive on the particles' side).
+  double distance(const Vec3& p) const;
+  // The surface's unit normal at its point nearest p, towards the particles.
+  Vec3 normal_at(const Vec3& p) const;
+  // Whether the projection of p on the surface lies within the rectangle, or within the
+  // jaw's arc (always for planes). The margin is a length on the surface.
   bool covers(const Vec3& p, double margin = 0.0) const;
   // Normal stress the particles exert on the wall (Pa, compression positive).
   double normal_stress() const { return area > 0.0 ? -force.dot(normal) / area : 0.0; }
@@ -55,6 +65,10 @@ struct Wall {
   static Wall plane(std::string name, const Vec3& point, const Vec3& normal);
   static Wall rectangle(std::string name, const Vec3& centre, const Vec3& normal,
                         const Vec3& axis_u, double half_u, double half_v);
+  // A jaw with its apex at `apex` and its normal there, curved about an axis along `axis`
+  // (perpendicular to the normal), unbounded along that axis.
+  static Wall jaw(std::string name, const Vec3& apex, const Vec3& normal, const Vec3& axis,
+                  double radius, double half_angle);
 };
 
 } // namespace rj

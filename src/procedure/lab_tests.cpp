@@ -186,7 +186,26 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
   out.diameter = 0.5 * ((e.hi.x() - e.lo.x()) + (e.hi.z() - e.lo.z()));
   out.thickness = e.hi.y() - e.lo.y();
   const double area = out.diameter * out.thickness;
+  if (!(spec.jaw_radius_ratio == 0.0 || spec.jaw_radius_ratio >= 1.0))
+    throw std::invalid_argument(
+        "Brazilian test: the jaws' radius must be at least the disc's (ratio >= 1), or 0 for flat "
+        "platens");
   add_platens(m, e, area, spec.strain_per_step);
+  if (spec.jaw_radius_ratio > 0.0) {
+    // Jaws on the disc's extremes along z, curved about its axis (y); their edges reach 0.8 of
+    // the disc's radius sideways, so they never close on its flanks.
+    const double radius = spec.jaw_radius_ratio * 0.5 * out.diameter;
+    const double half_angle = std::asin(0.8 / spec.jaw_radius_ratio);
+    const Vec3 centre = 0.5 * (e.lo + e.hi);
+    for (Wall& w : m.walls) {
+      const Vec3 apex(centre.x(), centre.y(), w.point.z());
+      Wall jaw = Wall::jaw(w.name, apex, w.normal, Vec3::UnitY(), radius, half_angle);
+      jaw.area = w.area, jaw.velocity = w.velocity;
+      w = jaw;
+    }
+    m.interactions = Interactions{};
+    rebuild_neighbors(m, true);
+  }
   // Frictionless platens let a disc loaded a little off its diameter roll and slide out from
   // between them; the jaws of a Brazilian test hold it.
   for (Wall& w : m.walls) w.friction = 0.5;
@@ -227,8 +246,11 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
   }
 
   auto row = [&](CurvePoint& c) { c.axial_stress = c.force / area; };
+  // The split unloads the disc at once; past it the halves are crushed between the jaws and
+  // the force may climb again, which is not the disc's strength: stop at the first lasting
+  // drop below half the peak.
   CompressionTestSpec disc_spec = spec;
-  disc_spec.stop_strain_factor = std::max(spec.stop_strain_factor, 3.0);
+  disc_spec.stop_fraction = std::min(spec.stop_fraction, 0.5);
   out.steps = out.seating_steps + load_to_failure(m, disc_spec, out.curve, row, progress);
   const size_t peak = peak_index(out.curve);
   out.peak_force = out.curve[peak].force;

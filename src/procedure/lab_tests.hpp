@@ -15,7 +15,7 @@ struct CompressionTestSpec {
   double strain_per_step = 2.5e-7; // axial strain the platens impose per time step (both together)
   double stop_fraction = 0.7;      // stop once past the peak and below this fraction of it
   double stop_strain_factor = 1.2; // ... and past this multiple of the peak's strain
-                                   // (the Brazilian test uses at least 3)
+                                   // (the Brazilian test stops below half the peak)
   double max_strain = 0.05;        // stop at this axial strain whatever happens
   int record_every = 20;           // steps between rows of the curve
   // Brazilian test: the platens are first servo-controlled to a seating load (as
@@ -23,6 +23,9 @@ struct CompressionTestSpec {
   // close at the strain rate.
   double seating_stress = 0.5e6;
   int max_seating_steps = 20000;
+  // The Brazilian test's loading jaws are curved, as the ISRM suggests, to spread the load
+  // over an arc of the rim: their radius over the disc's (0: flat platens).
+  double jaw_radius_ratio = 1.5;
 };
 
 struct CurvePoint {

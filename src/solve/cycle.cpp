@@ -200,14 +200,14 @@ private:
     const Wall& wall = m_.walls[c.wall];
     const uint32_t k = c.particle;
     ContactKinematics kin;
-    kin.normal = wall.normal; // from the wall (body i) to the particle (body j)
+    kin.normal = wall.normal_at(p_.x[k]); // from the wall (body i) to the particle (body j)
     const double d = wall.distance(p_.x[k]);
     kin.gap = d - p_.r[k];
     kin.arm_i = 0.0;
     kin.arm_j = p_.r[k];
-    kin.velocity = p_.v[k] - p_.r[k] * p_.w[k].cross(wall.normal) - wall.velocity;
+    kin.velocity = p_.v[k] - p_.r[k] * p_.w[k].cross(kin.normal) - wall.velocity;
     kin.spin = p_.w[k];
-    kin.turn = 0.5 * p_.w[k].dot(wall.normal) * dt_ * wall.normal;
+    kin.turn = 0.5 * p_.w[k].dot(kin.normal) * dt_ * kin.normal;
     const bool touching = kin.gap < 0.0 && d > -p_.r[k] && wall.covers(p_.x[k]);
     if (!touching) kin.gap = 1.0; // beside the rectangle or behind the wall: no contact
     const double kn = mat_.contact.wall_normal_stiffness(p_.r[k]);
