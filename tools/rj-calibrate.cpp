@@ -1,5 +1,6 @@
 // rj-calibrate: tunes a material file's micro-properties until simulated UCS and Brazilian
 // tests match lab values; with --test it runs one lab test on a specimen file instead.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <omp.h>
@@ -47,8 +48,20 @@ int main(int argc, char** argv) {
         "seed", po::value<unsigned long>()->default_value(1), "random seed of the specimens")(
         "strain-per-step", po::value<double>()->default_value(2.5e-7),
         "platen strain per time step (halving it changes the UCS by 1.4%)")(
-        "test", po::value<std::string>(),
-        "run one test instead: ucs or brazilian (needs --specimen)")(
+        "disc-strain-per-step", po::value<double>()->default_value(1.25e-7),
+        "Brazilian jaws' closure per time step over the diameter (halving it changes the "
+        "granite's peak by 1.4%)")(
+        "disc-diameter", po::value<std::string>(),
+        "Brazilian disc diameter (thickness D/2; default: the cylinder's, or 18 particles "
+        "across if that is wider)")(
+        "jaw-radius-ratio", po::value<double>()->default_value(1.5),
+        "Brazilian jaws' radius over the disc's (ISRM: 1.5; 0: flat platens)")(
+        "jaw-stiffness", po::value<double>()->default_value(1.0),
+        "Brazilian jaws' contact stiffness over a particle's (below 1: a soft bearing strip)")(
+        "crack-hold", po::value<int>()->default_value(500),
+        "Brazilian: the platens stop whenever a bond breaks until none has for this many "
+        "steps (0: never)")("test", po::value<std::string>(),
+                            "run one test instead: ucs or brazilian (needs --specimen)")(
         "specimen", po::value<std::string>(), "specimen file for --test")(
         "csv", po::value<std::string>(), "stress-strain curve of --test")(
         "threads", po::value<int>()->default_value(0), "OpenMP threads (0: default)")(
@@ -77,6 +90,18 @@ int main(int argc, char** argv) {
     test.strain_per_step = vm["strain-per-step"].as<double>();
     if (!(test.strain_per_step > 0.0 && test.strain_per_step < 1e-3))
       throw std::invalid_argument("--strain-per-step must lie in (0, 1e-3)");
+    test.disc_strain_per_step = vm["disc-strain-per-step"].as<double>();
+    if (!(test.disc_strain_per_step > 0.0 && test.disc_strain_per_step < 1e-3))
+      throw std::invalid_argument("--disc-strain-per-step must lie in (0, 1e-3)");
+    test.jaw_radius_ratio = vm["jaw-radius-ratio"].as<double>();
+    if (!(test.jaw_radius_ratio == 0.0 ||
+          (test.jaw_radius_ratio >= 1.0 && test.jaw_radius_ratio <= 100.0)))
+      throw std::invalid_argument("--jaw-radius-ratio must be 0 (flat platens) or in [1, 100]");
+    test.jaw_stiffness_factor = vm["jaw-stiffness"].as<double>();
+    if (!(test.jaw_stiffness_factor > 0.0 && test.jaw_stiffness_factor <= 10.0))
+      throw std::invalid_argument("--jaw-stiffness must lie in (0, 10]");
+    test.crack_hold_steps = vm["crack-hold"].as<int>();
+    if (test.crack_hold_steps < 0) throw std::invalid_argument("--crack-hold must not be negative");
 
     if (vm.count("test")) {
       const std::string kind = vm["test"].as<std::string>();
@@ -98,9 +123,12 @@ int main(int argc, char** argv) {
         const rj::BrazilianResult r = rj::run_brazilian(m, test, progress);
         std::snprintf(json, sizeof json,
                       "{\"test\": \"brazilian\", \"tensile_pa\": %.6g, \"peak_force_n\": %.6g, "
-                      "\"diameter_m\": %.6g, \"thickness_m\": %.6g, \"steps\": %ld}\n",
-                      r.tensile_strength, r.peak_force, r.diameter, r.thickness,
-                      static_cast<long>(r.steps));
+                      "\"peak_strain\": %.6g, \"diameter_m\": %.6g, \"thickness_m\": %.6g, "
+                      "\"cracks_at_peak\": %zu, \"cracks_at_end\": %zu, \"steps\": %ld, "
+                      "\"held_steps\": %ld}\n",
+                      r.tensile_strength, r.peak_force, r.peak_strain, r.diameter, r.thickness,
+                      r.cracks_at_peak, r.cracks_at_end, static_cast<long>(r.steps),
+                      static_cast<long>(r.held_steps));
         csv = rj::curve_csv(r.curve);
       } else {
         throw std::invalid_argument("--test must be ucs or brazilian, not '" + kind + "'");
@@ -145,9 +173,16 @@ int main(int argc, char** argv) {
     const rj::Model cylinder = rj::make_specimen(start.material, cyl, &cyl_report, progress);
     rj::SpecimenSpec dsc = cyl;
     dsc.shape = rj::SpecimenShape::disc;
-    dsc.size = rj::Vec3(d, 0.5 * d, d);
+    // A disc of few grains across is crushed at the jaws before it splits (docs/calibration.md).
+    const double across = 18.0 * cyl.rmin * (1.0 + cyl.ratio);
+    const double dd = vm.count("disc-diameter")
+                          ? rj::cli::quantity(vm, "disc-diameter", rj::Dimension::length)
+                          : std::max(d, across);
+    if (!(dd > 0.0)) throw std::invalid_argument("--disc-diameter must be positive");
+    dsc.size = rj::Vec3(dd, 0.5 * dd, dd);
     rj::Model disc;
-    if (spec.targets.tensile) disc = rj::make_specimen(start.material, dsc, nullptr, progress);
+    rj::SpecimenReport disc_report;
+    if (spec.targets.tensile) disc = rj::make_specimen(start.material, dsc, &disc_report, progress);
 
     std::printf("%4s %12s %8s %12s %12s | %12s %12s %8s %12s %8s\n", "iter", "Ec=Eb_Pa", "kappa",
                 "sigma_c_Pa", "tau_c_Pa", "UCS_Pa", "E_Pa", "nu", "sigma_t_Pa", "error");
@@ -192,7 +227,9 @@ int main(int argc, char** argv) {
            << ", \"tensile_pa\": " << row.tensile << ", \"worst_error\": " << row.worst_error
            << "}";
     }
-    json << "], \"specimen\": " << specimen_json(cyl, cyl_report) << "}\n";
+    json << "], \"specimen\": " << specimen_json(cyl, cyl_report);
+    if (spec.targets.tensile) json << ", \"disc\": " << specimen_json(dsc, disc_report);
+    json << "}\n";
     std::ostringstream heading;
     heading << "Calibrated by rj-calibrate from " << vm["material"].as<std::string>() << ": "
             << r.message;

@@ -216,12 +216,14 @@ vtk::PolyData model_to_polydata(const Model& m) {
   for (const Wall& x : m.walls) servo_follow.push_back(x.servo.follow);
   w.field("wall_servo_follow", servo_follow);
   w.field("wall_finite", finite);
-  std::vector<double> jaw;
+  std::vector<double> jaw, wall_stiffness;
   for (const Wall& x : m.walls) {
     jaw.push_back(x.jaw_radius);
     jaw.push_back(x.jaw_half_angle);
+    wall_stiffness.push_back(x.stiffness_factor);
   }
   w.field("wall_jaw_radius_m_half_angle_rad", jaw, 2);
+  w.field("wall_stiffness_factor", wall_stiffness);
   w.field("wall_contact_stiffness_N_per_m", stiff);
   w.field("wall_contacts", contacts);
 
@@ -426,6 +428,11 @@ Model model_from_polydata(const vtk::PolyData& d, const std::string& what) {
       const auto& jaw = r.field<double>("wall_jaw_radius_m_half_angle_rad", nw, 2);
       x.jaw_radius = jaw[2 * k], x.jaw_half_angle = jaw[2 * k + 1];
     }
+    if (d.find_field_array("wall_stiffness_factor"))
+      x.stiffness_factor = r.field<double>("wall_stiffness_factor", nw)[k];
+    if (!(x.stiffness_factor > 0.0) || !(x.jaw_radius >= 0.0) || !(x.jaw_half_angle >= 0.0) ||
+        !std::isfinite(x.stiffness_factor + x.jaw_radius + x.jaw_half_angle))
+      r.fail("wall '" + x.name + "' has a bad jaw radius, arc or contact stiffness factor");
     x.contacts = static_cast<int>(contacts[k]);
     m.walls.push_back(x);
   }

@@ -41,6 +41,9 @@ struct Wall {
   // and it spans jaw_half_angle (rad) either side of the apex. 0: flat.
   double jaw_radius = 0.0;
   double jaw_half_angle = 0.0;
+  // Multiplies the ball-wall contact stiffnesses: below 1, a soft bearing strip (the cushion
+  // of a Brazilian test) that spreads the load over more of the rim.
+  double stiffness_factor = 1.0;
   StressServo servo;
 
   // Results of the last step (sums over its contacts in a fixed order).

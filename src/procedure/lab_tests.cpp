@@ -50,18 +50,42 @@ double platen_force(const Model& m) {
 }
 
 // Loads until past the peak; the callback fills one curve row.
+// With hold_steps > 0 the platens stop whenever a bond breaks, until none has broken for
+// hold_steps: a crack then runs at the load that started it, and the peak does not depend on
+// how fast the platens close while it runs.
 template <class Row>
 int64_t load_to_failure(Model& m, const CompressionTestSpec& spec, std::vector<CurvePoint>& curve,
-                        const Row& row, const Progress& progress) {
+                        const Row& row, const Progress& progress, int hold_steps = 0,
+                        int64_t* held_steps = nullptr) {
   if (!(spec.strain_per_step > 0.0) || spec.record_every < 1)
     throw std::invalid_argument(
         "lab test: the strain per step and the record interval must be positive");
   const double h0 = m.walls[1].point.z() - m.walls[0].point.z();
+  const Vec3 v0 = m.walls[0].velocity, v1 = m.walls[1].velocity;
   double peak = 0.0, peak_strain = 0.0;
-  int64_t steps = 0;
+  int64_t steps = 0, held = 0;
+  int quiet = 0, length = 0; // steps of the current hold without a new crack, and in all
+  bool holding = false;
   for (;;) {
+    const size_t cracks_before = m.cracks.size();
     cycle(m, spec.record_every);
     steps += spec.record_every;
+    if (hold_steps > 0) {
+      if (m.cracks.size() > cracks_before) {
+        if (!holding) length = 0;
+        holding = true;
+        quiet = 0;
+      } else if (holding) {
+        quiet += spec.record_every;
+      }
+      if (holding) length += spec.record_every;
+      // A rim crushed grain by grain may never fall quiet: a hold lasts at most 40 quiet spans.
+      if (holding && (quiet >= hold_steps || length >= 40 * hold_steps)) holding = false;
+      m.walls[0].velocity = holding ? Vec3::Zero() : v0;
+      m.walls[1].velocity = holding ? Vec3::Zero() : v1;
+      if (holding) held += spec.record_every;
+      if (held_steps) *held_steps = held;
+    }
     CurvePoint c;
     c.axial_strain = (h0 - (m.walls[1].point.z() - m.walls[0].point.z())) / h0;
     c.force = platen_force(m);
@@ -80,6 +104,7 @@ int64_t load_to_failure(Model& m, const CompressionTestSpec& spec, std::vector<C
       std::ostringstream msg;
       msg << "strain " << c.axial_strain << ", stress " << c.axial_stress << " Pa, cracks "
           << m.cracks.size();
+      if (hold_steps > 0) msg << ", " << held << " steps held while cracks ran";
       progress(msg.str());
     }
   }
@@ -186,11 +211,12 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
   out.diameter = 0.5 * ((e.hi.x() - e.lo.x()) + (e.hi.z() - e.lo.z()));
   out.thickness = e.hi.y() - e.lo.y();
   const double area = out.diameter * out.thickness;
+  out.centre = 0.5 * (e.lo + e.hi);
   if (!(spec.jaw_radius_ratio == 0.0 || spec.jaw_radius_ratio >= 1.0))
     throw std::invalid_argument(
         "Brazilian test: the jaws' radius must be at least the disc's (ratio >= 1), or 0 for flat "
         "platens");
-  add_platens(m, e, area, spec.strain_per_step);
+  add_platens(m, e, area, spec.disc_strain_per_step);
   if (spec.jaw_radius_ratio > 0.0) {
     // Jaws on the disc's extremes along z, curved about its axis (y); their edges reach 0.8 of
     // the disc's radius sideways, so they never close on its flanks.
@@ -208,7 +234,7 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
   }
   // Frictionless platens let a disc loaded a little off its diameter roll and slide out from
   // between them; the jaws of a Brazilian test hold it.
-  for (Wall& w : m.walls) w.friction = 0.5;
+  for (Wall& w : m.walls) w.friction = 0.5, w.stiffness_factor = spec.jaw_stiffness_factor;
 
   // Seating: the rim of a bonded disc is rough at the grain scale, so platens placed on its
   // extremes touch one grain each. Each platen is servo-controlled to the seating load
@@ -250,8 +276,11 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
   // the force may climb again, which is not the disc's strength: stop at the first lasting
   // drop below half the peak.
   CompressionTestSpec disc_spec = spec;
+  disc_spec.strain_per_step = spec.disc_strain_per_step;
   disc_spec.stop_fraction = std::min(spec.stop_fraction, 0.5);
-  out.steps = out.seating_steps + load_to_failure(m, disc_spec, out.curve, row, progress);
+  out.steps = out.seating_steps + load_to_failure(m, disc_spec, out.curve, row, progress,
+                                                  spec.crack_hold_steps, &out.held_steps);
+  out.cracks = m.cracks;
   const size_t peak = peak_index(out.curve);
   out.peak_force = out.curve[peak].force;
   out.peak_strain = out.curve[peak].axial_strain;

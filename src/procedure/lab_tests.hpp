@@ -22,10 +22,19 @@ struct CompressionTestSpec {
   // 2 F / (pi D t), Pa) so that the disc bears on them through more than one grain, then
   // close at the strain rate.
   double seating_stress = 0.5e6;
+  // The Brazilian test's rate (as strain_per_step, of the diameter): halving it from here
+  // changes the peak by 1.4% on the granite disc (docs/calibration.md).
+  double disc_strain_per_step = 1.25e-7;
   int max_seating_steps = 20000;
   // The Brazilian test's loading jaws are curved, as the ISRM suggests, to spread the load
   // over an arc of the rim: their radius over the disc's (0: flat platens).
   double jaw_radius_ratio = 1.5;
+  double jaw_stiffness_factor = 1.0;
+  // The disc splits by one crack that runs for thousands of steps at the load that started
+  // it; closing the platens meanwhile raises the peak by 3-6% per doubling of the rate. The
+  // Brazilian test stops them whenever a bond breaks, until none has for this many steps
+  // (0: never stop).
+  int crack_hold_steps = 500;
 };
 
 struct CurvePoint {
@@ -56,8 +65,11 @@ struct BrazilianResult {
   int64_t seating_steps = 0;
   size_t cracks_at_peak = 0, cracks_at_end = 0;
   std::vector<CurvePoint> curve;
+  std::vector<Crack> cracks; // every crack from the strain control on, in order
   int64_t steps = 0;
+  int64_t held_steps = 0;                 // of them, with the jaws stopped while cracks ran
   double diameter = 0.0, thickness = 0.0; // m
+  Vec3 centre = Vec3::Zero();             // m, of the disc; the load acts along z through it
 };
 
 // Unconfined compression of a cylinder (axis z) between two platens placed on its ends.

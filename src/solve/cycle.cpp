@@ -210,7 +210,7 @@ private:
     kin.turn = 0.5 * p_.w[k].dot(kin.normal) * dt_ * kin.normal;
     const bool touching = kin.gap < 0.0 && d > -p_.r[k] && wall.covers(p_.x[k]);
     if (!touching) kin.gap = 1.0; // beside the rectangle or behind the wall: no contact
-    const double kn = mat_.contact.wall_normal_stiffness(p_.r[k]);
+    const double kn = wall.stiffness_factor * mat_.contact.wall_normal_stiffness(p_.r[k]);
     c.force = c.contact.update(kin, kn, kn / mat_.contact.stiffness_ratio, wall.friction, dt_);
     c.stiffness = touching ? kn : 0.0;
     p_.f[k] += c.force;
