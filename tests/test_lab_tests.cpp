@@ -21,8 +21,7 @@ struct Disc {
 };
 
 // A 10 mm x 5 mm disc, rmin 0.2 mm: 18.8 particles across the diameter (D / (rmin + rmax)),
-// the resolution rj-calibrate gives its disc by default. At 12 across the jaws crush the rim
-// grain by grain before the disc splits (docs/calibration.md, "Brazilian test").
+// the resolution rj-calibrate gives its disc by default.
 Model granite_disc() {
   const MaterialFile mat = read_material_file(calibrated_granite);
   SpecimenSpec s;
@@ -35,7 +34,7 @@ Model granite_disc() {
   return make_specimen(mat.material, s);
 }
 
-// Loaded at the default rate, between the default curved jaws.
+// Loaded at the default rate, between the default curved jaws with their unbreakable zones.
 const Disc& split_disc() {
   static const Disc d = [] {
     Disc out;
@@ -50,13 +49,16 @@ TEST(Brazilian, ForceRisesPeaksAndDrops) {
   const BrazilianResult& r = split_disc().result;
   ASSERT_GT(r.curve.size(), 20u);
   ASSERT_GT(r.peak_force, 0.0);
-  // Seated on both jaws before the strain control.
-  EXPECT_GT(r.seating_force, 0.0);
-  // The disc stays loaded: no row before the peak below the seating load's half.
+  // No crushing under the jaws on the way up: the force never falls below 90% of the
+  // highest so far before the peak.
   const auto peak =
       std::max_element(r.curve.begin(), r.curve.end(),
                        [](const auto& a, const auto& b) { return a.force < b.force; });
-  for (auto c = r.curve.begin(); c != peak; ++c) EXPECT_GT(c->force, 0.5 * r.seating_force);
+  double highest = 0.0;
+  for (auto c = r.curve.begin(); c != peak; ++c) {
+    highest = std::max(highest, c->force);
+    EXPECT_GT(c->force, 0.9 * highest) << "at strain " << c->axial_strain;
+  }
   // An elastic rise: half the peak strain carries a good part of the peak force, and the
   // peak comes well after the first rows.
   EXPECT_GT(peak - r.curve.begin(), 10);
@@ -70,22 +72,27 @@ TEST(Brazilian, ForceRisesPeaksAndDrops) {
   EXPECT_GE(r.cracks_at_end, r.cracks_at_peak + 10);
 }
 
-// The disc splits along the loaded diameter (the plane x = centre, with the load along z):
-// the cracks from the peak to the end lie mostly in the middle third of the diameter, and
-// most of them open in tension.
+// The disc splits through its centre along the loaded diameter (the plane x = centre, with
+// the load along z): cracks cross the middle of the disc, away from the jaws, and those from
+// the peak on lie mostly in the middle third of the diameter and open in tension.
 TEST(Brazilian, SplitsInTensionAlongTheLoadedDiameter) {
   const BrazilianResult& r = split_disc().result;
+  ASSERT_TRUE(r.split);
   ASSERT_EQ(r.cracks.size(), r.cracks_at_end);
   ASSERT_GT(r.cracks_at_end, r.cracks_at_peak);
-  size_t central = 0, tensile = 0;
-  for (size_t k = r.cracks_at_peak; k < r.cracks.size(); ++k) {
-    const Crack& c = r.cracks[k];
-    if (std::abs(c.position.x() - r.centre.x()) < r.diameter / 6.0) ++central;
-    if (c.mode == CrackMode::tension) ++tensile;
+  size_t centre = 0, band = 0, tensile = 0;
+  for (size_t k = 0; k < r.cracks.size(); ++k) {
+    const Vec3 d = r.cracks[k].position - r.centre;
+    const bool in_band = std::abs(d.x()) < r.diameter / 6.0;
+    if (in_band && std::abs(d.z()) < r.diameter / 6.0) ++centre;
+    if (k < r.cracks_at_peak) continue;
+    if (in_band) ++band;
+    if (r.cracks[k].mode == CrackMode::tension) ++tensile;
   }
+  EXPECT_GE(centre, 3u);
   const double after_peak = static_cast<double>(r.cracks_at_end - r.cracks_at_peak);
   // The middle third of the diameter holds 42% of the disc's area.
-  EXPECT_GT(central / after_peak, 0.7);
+  EXPECT_GT(band / after_peak, 0.7);
   EXPECT_GT(tensile / after_peak, 0.5);
 }
 
@@ -98,12 +105,9 @@ TEST(Brazilian, TensileStrengthFromThePeakForce) {
   EXPECT_NEAR(r.thickness, 5e-3, 0.5e-3);
 }
 
-// The jaws stop while cracks run, so a crack runs at the load that started it. NOT MET on this
-// disc (docs/calibration.md, "Brazilian test"): its rim is crushed two or three times before it
-// splits, and the rate changes that history: 913 N at the default rate, 660 N at half of it.
-// On the seed-2 disc, which splits without crushing first, halving changes the peak by 1.4%
-// (474, 459 and 453 N at 2.5e-7, 1.25e-7 and 6.25e-8 per step; without the stops 508, 490, 462).
-TEST(Brazilian, DISABLED_QuasiStaticAtTheDefaultRate) {
+// The jaws stop while cracks run, so a crack runs at the load that started it: halving the
+// default rate changes the strength by less than 2% (without the stops, 3-6% per halving).
+TEST(Brazilian, QuasiStaticAtTheDefaultRate) {
   const BrazilianResult& r = split_disc().result;
   CompressionTestSpec slow;
   slow.disc_strain_per_step = 0.5 * CompressionTestSpec{}.disc_strain_per_step;

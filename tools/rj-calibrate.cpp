@@ -58,6 +58,9 @@ int main(int argc, char** argv) {
         "Brazilian jaws' radius over the disc's (ISRM: 1.5; 0: flat platens)")(
         "jaw-stiffness", po::value<double>()->default_value(1.0),
         "Brazilian jaws' contact stiffness over a particle's (below 1: a soft bearing strip)")(
+        "jaw-zone", po::value<double>()->default_value(0.1),
+        "Brazilian: bonds within this depth of either jaw, as a fraction of the diameter, do "
+        "not break (0: all can)")(
         "crack-hold", po::value<int>()->default_value(500),
         "Brazilian: the platens stop whenever a bond breaks until none has for this many "
         "steps (0: never)")("test", po::value<std::string>(),
@@ -100,6 +103,9 @@ int main(int argc, char** argv) {
     test.jaw_stiffness_factor = vm["jaw-stiffness"].as<double>();
     if (!(test.jaw_stiffness_factor > 0.0 && test.jaw_stiffness_factor <= 10.0))
       throw std::invalid_argument("--jaw-stiffness must lie in (0, 10]");
+    test.jaw_zone_depth = vm["jaw-zone"].as<double>();
+    if (!(test.jaw_zone_depth >= 0.0 && test.jaw_zone_depth < 0.4))
+      throw std::invalid_argument("--jaw-zone must lie in [0, 0.4)");
     test.crack_hold_steps = vm["crack-hold"].as<int>();
     if (test.crack_hold_steps < 0) throw std::invalid_argument("--crack-hold must not be negative");
 
@@ -109,6 +115,7 @@ int main(int argc, char** argv) {
       const rj::Model m = rj::load_model(vm["specimen"].as<std::string>());
       char json[512];
       std::string csv;
+      bool split = true;
       if (kind == "ucs") {
         const rj::UcsResult r = rj::run_ucs(m, test, progress);
         std::snprintf(
@@ -121,14 +128,15 @@ int main(int argc, char** argv) {
         csv = rj::curve_csv(r.curve);
       } else if (kind == "brazilian") {
         const rj::BrazilianResult r = rj::run_brazilian(m, test, progress);
+        split = r.split;
         std::snprintf(json, sizeof json,
                       "{\"test\": \"brazilian\", \"tensile_pa\": %.6g, \"peak_force_n\": %.6g, "
                       "\"peak_strain\": %.6g, \"diameter_m\": %.6g, \"thickness_m\": %.6g, "
-                      "\"cracks_at_peak\": %zu, \"cracks_at_end\": %zu, \"steps\": %ld, "
-                      "\"held_steps\": %ld}\n",
+                      "\"cracks_at_peak\": %zu, \"cracks_at_end\": %zu, \"split\": %s, "
+                      "\"steps\": %ld, \"held_steps\": %ld}\n",
                       r.tensile_strength, r.peak_force, r.peak_strain, r.diameter, r.thickness,
-                      r.cracks_at_peak, r.cracks_at_end, static_cast<long>(r.steps),
-                      static_cast<long>(r.held_steps));
+                      r.cracks_at_peak, r.cracks_at_end, r.split ? "true" : "false",
+                      static_cast<long>(r.steps), static_cast<long>(r.held_steps));
         csv = rj::curve_csv(r.curve);
       } else {
         throw std::invalid_argument("--test must be ucs or brazilian, not '" + kind + "'");
@@ -138,6 +146,13 @@ int main(int argc, char** argv) {
         rj::write_file_atomic(vm["report"].as<std::string>(), json);
       else
         std::fputs(json, stdout);
+      if (!split) {
+        rj::cli::info("rj-calibrate",
+                      "the disc did not split through its centre: the jaws crushed its rim up to "
+                      "the maximum strain, so its peak force is only a lower bound of the "
+                      "tensile strength");
+        return 3;
+      }
       return 0;
     }
 

@@ -1,8 +1,8 @@
 #include "procedure/benchmark.hpp"
 
 #include <chrono>
-#include <filesystem>
 #include <cmath>
+#include <filesystem>
 #include <omp.h>
 
 #include "io/model_state.hpp"

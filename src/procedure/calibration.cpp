@@ -92,15 +92,24 @@ CalibrationResult calibrate(const MaterialFile& start, const Model& cylinder, co
     row.shear_mean = shear;
     row.ucs = ucs.ucs, row.young = ucs.young_secant, row.poisson = ucs.poisson;
     if (t.tensile) {
-      row.tensile =
-          run_brazilian(rematerial(*disc, disc->material, trial.material), spec.test, progress)
-              .tensile_strength;
+      const BrazilianResult b =
+          run_brazilian(rematerial(*disc, disc->material, trial.material), spec.test, progress);
+      // A disc crushed at the jaws without splitting is at least as strong as its peak says:
+      // the secant step on that lower bound still weakens the tensile bonds towards a split.
+      row.tensile = b.tensile_strength;
+      row.split = b.split;
+      if (!b.split && progress)
+        progress("the disc did not split through its centre (its rim was crushed): its peak is "
+                 "a lower bound of the tensile strength");
     }
     row.worst_error = std::max({rel_error(row.ucs, t.ucs), rel_error(row.young, t.young),
                                 rel_error(row.poisson, t.poisson)});
     if (t.tensile) row.worst_error = std::max(row.worst_error, rel_error(row.tensile, *t.tensile));
     out.rows.push_back(row);
     if (on_row) on_row(row);
+    // A row whose disc did not split has no tensile strength to match: never the best one
+    // while a split one exists, never converged.
+    if (!row.split) row.worst_error = std::max(row.worst_error, 1.0);
     if (row.worst_error < best_error) {
       best_error = row.worst_error;
       out.best = trial;

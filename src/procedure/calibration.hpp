@@ -32,6 +32,7 @@ struct CalibrationRow {
   double modulus = 0.0, stiffness_ratio = 0.0, tensile_mean = 0.0, shear_mean = 0.0; // inputs
   double ucs = 0.0, young = 0.0, poisson = 0.0, tensile = 0.0;                       // results
   double worst_error = 0.0; // largest relative error over the targets
+  bool split = true;        // whether the Brazilian disc split (false: tensile is a lower bound)
 };
 
 struct CalibrationResult {

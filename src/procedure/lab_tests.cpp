@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -53,10 +54,11 @@ double platen_force(const Model& m) {
 // With hold_steps > 0 the platens stop whenever a bond breaks, until none has broken for
 // hold_steps: a crack then runs at the load that started it, and the peak does not depend on
 // how fast the platens close while it runs.
-template <class Row>
+// failed() confirms a lasting drop as the specimen's failure (the Brazilian disc's split).
+template <class Row, class Failed>
 int64_t load_to_failure(Model& m, const CompressionTestSpec& spec, std::vector<CurvePoint>& curve,
-                        const Row& row, const Progress& progress, int hold_steps = 0,
-                        int64_t* held_steps = nullptr) {
+                        const Row& row, const Failed& failed, const Progress& progress,
+                        int hold_steps = 0, int64_t* held_steps = nullptr) {
   if (!(spec.strain_per_step > 0.0) || spec.record_every < 1)
     throw std::invalid_argument(
         "lab test: the strain per step and the record interval must be positive");
@@ -97,7 +99,7 @@ int64_t load_to_failure(Model& m, const CompressionTestSpec& spec, std::vector<C
     // climbs again (the Brazilian disc bears on one or two particles): failure is a drop that
     // lasts.
     if (peak > 0.0 && c.axial_stress < spec.stop_fraction * peak &&
-        c.axial_strain > spec.stop_strain_factor * peak_strain)
+        c.axial_strain > spec.stop_strain_factor * peak_strain && failed())
       break;
     if (c.axial_strain >= spec.max_strain) break;
     if (progress && curve.size() % 100 == 0) {
@@ -178,7 +180,8 @@ UcsResult run_ucs(Model m, const CompressionTestSpec& spec, const Progress& prog
     }
     c.lateral_strain = sum / static_cast<double>(mantle_ids.size());
   };
-  out.steps = load_to_failure(m, spec, out.curve, row, progress);
+  out.steps = load_to_failure(
+      m, spec, out.curve, row, [] { return true; }, progress);
 
   const size_t peak = peak_index(out.curve);
   out.ucs = out.curve[peak].axial_stress;
@@ -212,6 +215,9 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
   out.thickness = e.hi.y() - e.lo.y();
   const double area = out.diameter * out.thickness;
   out.centre = 0.5 * (e.lo + e.hi);
+  if (!(spec.jaw_zone_depth >= 0.0 && spec.jaw_zone_depth < 0.4))
+    throw std::invalid_argument(
+        "Brazilian test: the unbreakable depth under the jaws must lie in [0, 0.4) diameters");
   if (!(spec.jaw_radius_ratio == 0.0 || spec.jaw_radius_ratio >= 1.0))
     throw std::invalid_argument(
         "Brazilian test: the jaws' radius must be at least the disc's (ratio >= 1), or 0 for flat "
@@ -235,13 +241,24 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
   // Frictionless platens let a disc loaded a little off its diameter roll and slide out from
   // between them; the jaws of a Brazilian test hold it.
   for (Wall& w : m.walls) w.friction = 0.5, w.stiffness_factor = spec.jaw_stiffness_factor;
+  if (spec.jaw_zone_depth > 0.0) {
+    const double reach = 0.5 * out.diameter - spec.jaw_zone_depth * out.diameter;
+    for (ParallelBond& b : m.bonds) {
+      const double z = 0.5 * (p.x[b.i].z() + p.x[b.j].z()) - out.centre.z();
+      if (std::abs(z) > reach)
+        b.tensile_strength = b.shear_strength = std::numeric_limits<double>::infinity();
+    }
+  }
 
-  // Seating: the rim of a bonded disc is rough at the grain scale, so platens placed on its
-  // extremes touch one grain each. Each platen is servo-controlled to the seating load
-  // (moving at most at the loading speed), which brings the disc onto both platens, centred,
-  // before the strain control starts.
+  // Seating, for flat platens: the rim of a bonded disc is rough at the grain scale, so
+  // platens placed on its extremes touch one grain each. Each platen is servo-controlled to
+  // the seating load (moving at most at the loading speed), which brings the disc onto both
+  // platens, centred, before the strain control starts. Curved jaws centre the disc
+  // themselves, and against their unbreakable zones this servo does not settle (it ends
+  // 20,000 steps later at 9x the seating load): they close on the disc at once.
   const double seat_force = 0.5 * std::numbers::pi * spec.seating_stress * area;
   const double speed = m.walls[0].velocity.norm();
+  const int max_seating_steps = spec.jaw_radius_ratio > 0.0 ? 0 : spec.max_seating_steps;
   for (Wall& w : m.walls) {
     w.velocity.setZero();
     w.servo.active = true;
@@ -250,7 +267,7 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
     w.servo.max_speed = speed;
   }
   int64_t seated_for = 0;
-  for (out.seating_steps = 0; out.seating_steps < spec.max_seating_steps;
+  for (out.seating_steps = 0; out.seating_steps < max_seating_steps;
        out.seating_steps += spec.record_every) {
     cycle(m, spec.record_every);
     const double f0 = -m.walls[0].force.dot(m.walls[0].normal);
@@ -265,7 +282,7 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
   m.walls[0].velocity = Vec3(0, 0, speed);
   m.walls[1].velocity = Vec3(0, 0, -speed);
   m.cracks.clear(); // cracks count from the strain-controlled loading on
-  if (progress) {
+  if (progress && max_seating_steps > 0) {
     std::ostringstream msg;
     msg << "disc seated at " << out.seating_force << " N after " << out.seating_steps << " steps";
     progress(msg.str());
@@ -273,14 +290,27 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
 
   auto row = [&](CurvePoint& c) { c.axial_stress = c.force / area; };
   // The split unloads the disc at once; past it the halves are crushed between the jaws and
-  // the force may climb again, which is not the disc's strength: stop at the first lasting
-  // drop below half the peak.
+  // the force may climb again, which is not the disc's strength: stop at the first drop below
+  // half the peak once cracks cross the centre.
   CompressionTestSpec disc_spec = spec;
   disc_spec.strain_per_step = spec.disc_strain_per_step;
   disc_spec.stop_fraction = std::min(spec.stop_fraction, 0.5);
-  out.steps = out.seating_steps + load_to_failure(m, disc_spec, out.curve, row, progress,
+  disc_spec.stop_strain_factor = 1.0; // the cracks across the centre confirm the drop
+  // A drop may also be the rim crushed under a jaw, after which the load climbs again; the
+  // disc has split once cracks cross its centre (the middle third of the loaded diameter,
+  // away from the jaws).
+  size_t counted = 0, central = 0;
+  auto split = [&] {
+    for (; counted < m.cracks.size(); ++counted) {
+      const Vec3 d = m.cracks[counted].position - out.centre;
+      if (std::abs(d.x()) < out.diameter / 6.0 && std::abs(d.z()) < out.diameter / 6.0) ++central;
+    }
+    return central >= 3;
+  };
+  out.steps = out.seating_steps + load_to_failure(m, disc_spec, out.curve, row, split, progress,
                                                   spec.crack_hold_steps, &out.held_steps);
   out.cracks = m.cracks;
+  out.split = split();
   const size_t peak = peak_index(out.curve);
   out.peak_force = out.curve[peak].force;
   out.peak_strain = out.curve[peak].axial_strain;

@@ -18,9 +18,9 @@ struct CompressionTestSpec {
                                    // (the Brazilian test stops below half the peak)
   double max_strain = 0.05;        // stop at this axial strain whatever happens
   int record_every = 20;           // steps between rows of the curve
-  // Brazilian test: the platens are first servo-controlled to a seating load (as
-  // 2 F / (pi D t), Pa) so that the disc bears on them through more than one grain, then
-  // close at the strain rate.
+  // Brazilian test between flat platens (jaw_radius_ratio 0): the platens are first
+  // servo-controlled to a seating load (as 2 F / (pi D t), Pa) so that the disc bears on them
+  // through more than one grain, then close at the strain rate.
   double seating_stress = 0.5e6;
   // The Brazilian test's rate (as strain_per_step, of the diameter): halving it from here
   // changes the peak by 1.4% on the granite disc (docs/calibration.md).
@@ -30,6 +30,9 @@ struct CompressionTestSpec {
   // over an arc of the rim: their radius over the disc's (0: flat platens).
   double jaw_radius_ratio = 1.5;
   double jaw_stiffness_factor = 1.0;
+  // Bonds within this depth (a fraction of the diameter) of either jaw's apex do not break:
+  // the rim under a jaw would otherwise be crushed before the centre splits. 0: none.
+  double jaw_zone_depth = 0.1;
   // The disc splits by one crack that runs for thousands of steps at the load that started
   // it; closing the platens meanwhile raises the peak by 3-6% per doubling of the rate. The
   // Brazilian test stops them whenever a bond breaks, until none has for this many steps
@@ -66,6 +69,9 @@ struct BrazilianResult {
   size_t cracks_at_peak = 0, cracks_at_end = 0;
   std::vector<CurvePoint> curve;
   std::vector<Crack> cracks; // every crack from the strain control on, in order
+  // Whether the disc split through its centre. If not, the jaws crushed its rim until the
+  // maximum strain and the peak force is not a tensile strength.
+  bool split = false;
   int64_t steps = 0;
   int64_t held_steps = 0;                 // of them, with the jaws stopped while cracks ran
   double diameter = 0.0, thickness = 0.0; // m
