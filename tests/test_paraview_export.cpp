@@ -3,6 +3,7 @@
 // collections; rj-render --export-paraview.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -305,4 +306,26 @@ TEST_F(ParaviewExport, RjRenderExportsCompanionsOfAStateAndARun) {
   ASSERT_EQ(std::system(again.c_str()), 0);
   EXPECT_TRUE(fs::exists(dir / "png2" / "state_000100.png"));
   EXPECT_FALSE(fs::exists(dir / "png2" / "state_000100.joints.png"));
+}
+
+// A curved jaw is drawn as one polygon on its own surface: every point at zero distance from
+// it, within its arc, the arc's two ends at its edges.
+TEST(ParaviewExportJaw, JawPolygonLiesOnItsSurface) {
+  rj::Model model = rj::test::joint_model();
+  const double radius = 7.5e-3, half_angle = 0.5;
+  model.walls.push_back(rj::Wall::jaw("jaw", rj::Vec3(0, 0, -3e-3), rj::Vec3::UnitZ(),
+                                      rj::Vec3::UnitY(), radius, half_angle));
+  const rj::vtk::PolyData d = rj::paraview::walls_polydata(model);
+  ASSERT_EQ(d.polys.offsets.size(), 1u);
+  ASSERT_GE(d.point_count(), 8u);
+  const rj::Wall& jaw = model.walls[0];
+  const rj::Vec3 axis = jaw.point + radius * jaw.normal;
+  double widest = 0.0;
+  for (size_t k = 0; k < d.point_count(); ++k) {
+    const rj::Vec3 p(d.points[3 * k], d.points[3 * k + 1], d.points[3 * k + 2]);
+    EXPECT_NEAR(jaw.distance(p), 0.0, 1e-12);
+    EXPECT_TRUE(jaw.covers(p, 1e-9));
+    widest = std::max(widest, std::abs(std::atan2(p.x() - axis.x(), axis.z() - p.z())));
+  }
+  EXPECT_NEAR(widest, half_angle, 1e-12);
 }
