@@ -82,6 +82,7 @@ CalibrationResult calibrate(const MaterialFile& start, const Model& cylinder, co
   double tensile = start.material.bond.tensile_mean;
   double shear = start.material.bond.shear_mean;
   double prev_kappa = 0.0, prev_poisson = 0.0;
+  double prev_rho = 0.0, prev_mix = 0.0; // bond strength ratio and sigma_t / UCS of the last row
   double best_error = 1e300;
   for (int it = 1; it <= spec.max_iterations; ++it) {
     const MaterialFile trial = with_parameters(start, modulus, kappa, tensile, shear);
@@ -140,10 +141,30 @@ CalibrationResult calibrate(const MaterialFile& start, const Model& cylinder, co
     kappa = next_kappa;
     const double ucs_factor = t.ucs / row.ucs;
     if (t.tensile) {
-      // The Brazilian strength follows the tensile bond strength; the UCS both.
-      const double tensile_factor = *t.tensile / row.tensile;
-      tensile *= tensile_factor;
-      shear *= ucs_factor * ucs_factor / tensile_factor;
+      // Scaling both bond strengths by k scales both strengths by k (the bonds' forces do not
+      // depend on them): the geometric mean of the two follows the UCS. Their ratio
+      // rho = sigma_c / tau_c sets sigma_t / UCS, by a secant in logs on the last two rows
+      // (first: proportionally), at most 4x per step.
+      const double rho = tensile / shear;
+      const double mix = row.tensile / row.ucs, wanted = *t.tensile / t.ucs;
+      double next_rho = rho * wanted / mix;
+      if (prev_rho > 0.0 && std::abs(std::log(rho / prev_rho)) > 1e-6) {
+        const double slope = std::log(mix / prev_mix) / std::log(rho / prev_rho);
+        if (slope > 0.05) next_rho = rho * std::pow(wanted / mix, 1.0 / slope);
+      }
+      next_rho = std::clamp(next_rho, 0.25 * rho, 4.0 * rho);
+      prev_rho = rho, prev_mix = mix;
+      if (next_rho > 20.0 || next_rho < 0.05) {
+        std::ostringstream msg;
+        msg << "calibration: the tensile target (UCS/" << t.ucs / *t.tensile
+            << ") is out of reach: the bonds' tensile/shear strength ratio would leave [0.05, 20] "
+               "(the simulated UCS/sigma_t is "
+            << row.ucs / row.tensile << " at a ratio of " << rho << ")";
+        throw std::runtime_error(msg.str());
+      }
+      const double mean = std::sqrt(tensile * shear) * ucs_factor;
+      tensile = mean * std::sqrt(next_rho);
+      shear = mean / std::sqrt(next_rho);
     } else {
       tensile *= ucs_factor;
       shear *= ucs_factor;

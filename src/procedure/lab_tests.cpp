@@ -233,6 +233,12 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
       const Vec3 apex(centre.x(), centre.y(), w.point.z());
       Wall jaw = Wall::jaw(w.name, apex, w.normal, Vec3::UnitY(), radius, half_angle);
       jaw.area = w.area, jaw.velocity = w.velocity;
+      // The rim is rough at the grain scale: a grain beside the lowest one may reach past the
+      // jaw's curve. Back the jaw off until it only touches.
+      double overlap = 0.0;
+      for (size_t k = 0; k < p.size(); ++k)
+        if (jaw.covers(p.x[k])) overlap = std::max(overlap, p.r[k] - jaw.distance(p.x[k]));
+      jaw.point -= overlap * jaw.normal;
       w = jaw;
     }
     m.interactions = Interactions{};
