@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
         "platen strain per time step (halving it changes the UCS by 1.4%)")(
         "disc-strain-per-step", po::value<double>()->default_value(1.25e-7),
         "Brazilian jaws' closure per time step over the diameter (halving it changes the "
-        "granite's peak by 1.4%)")(
+        "granite disc's peak by 2.4%)")(
         "disc-diameter", po::value<std::string>(),
         "Brazilian disc diameter (thickness D/2; default: the cylinder's, or 18 particles "
         "across if that is wider)")(

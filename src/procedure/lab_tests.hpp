@@ -23,7 +23,7 @@ struct CompressionTestSpec {
   // through more than one grain, then close at the strain rate.
   double seating_stress = 0.5e6;
   // The Brazilian test's rate (as strain_per_step, of the diameter): halving it from here
-  // changes the peak by 1.4% on the granite disc (docs/calibration.md).
+  // lowers the granite disc's peak by 2.4% (docs/calibration.md).
   double disc_strain_per_step = 1.25e-7;
   int max_seating_steps = 20000;
   // The Brazilian test's loading jaws are curved, as the ISRM suggests, to spread the load
