@@ -218,6 +218,8 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
   if (!(spec.jaw_zone_depth >= 0.0 && spec.jaw_zone_depth < 0.4))
     throw std::invalid_argument(
         "Brazilian test: the unbreakable depth under the jaws must lie in [0, 0.4) diameters");
+  if (!(spec.jaw_stiffness_factor > 0.0 && std::isfinite(spec.jaw_stiffness_factor)))
+    throw std::invalid_argument("Brazilian test: the jaws' stiffness factor must be positive");
   if (!(spec.jaw_radius_ratio == 0.0 || spec.jaw_radius_ratio >= 1.0))
     throw std::invalid_argument(
         "Brazilian test: the jaws' radius must be at least the disc's (ratio >= 1), or 0 for flat "
@@ -228,9 +230,8 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
     // the disc's radius sideways, so they never close on its flanks.
     const double radius = spec.jaw_radius_ratio * 0.5 * out.diameter;
     const double half_angle = std::asin(0.8 / spec.jaw_radius_ratio);
-    const Vec3 centre = 0.5 * (e.lo + e.hi);
     for (Wall& w : m.walls) {
-      const Vec3 apex(centre.x(), centre.y(), w.point.z());
+      const Vec3 apex(out.centre.x(), out.centre.y(), w.point.z());
       Wall jaw = Wall::jaw(w.name, apex, w.normal, Vec3::UnitY(), radius, half_angle);
       jaw.area = w.area, jaw.velocity = w.velocity;
       // The rim is rough at the grain scale: a grain beside the lowest one may reach past the
