@@ -45,8 +45,7 @@ const Disc& split_disc() {
   return d;
 }
 
-TEST(Brazilian, ForceRisesPeaksAndDrops) {
-  const BrazilianResult& r = split_disc().result;
+void expect_rise_peak_and_drop(const BrazilianResult& r) {
   ASSERT_GT(r.curve.size(), 20u);
   ASSERT_GT(r.peak_force, 0.0);
   // No crushing under the jaws on the way up: the force never falls below 90% of the
@@ -75,8 +74,7 @@ TEST(Brazilian, ForceRisesPeaksAndDrops) {
 // The disc splits through its centre along the loaded diameter (the plane x = centre, with
 // the load along z): cracks cross the middle of the disc, away from the jaws, and those from
 // the peak on lie mostly in the middle third of the diameter and open in tension.
-TEST(Brazilian, SplitsInTensionAlongTheLoadedDiameter) {
-  const BrazilianResult& r = split_disc().result;
+void expect_split_in_tension_along_the_loaded_diameter(const BrazilianResult& r) {
   ASSERT_TRUE(r.split);
   ASSERT_EQ(r.cracks.size(), r.cracks_at_end);
   ASSERT_GT(r.cracks_at_end, r.cracks_at_peak);
@@ -96,13 +94,30 @@ TEST(Brazilian, SplitsInTensionAlongTheLoadedDiameter) {
   EXPECT_GT(tensile / after_peak, 0.5);
 }
 
-TEST(Brazilian, TensileStrengthFromThePeakForce) {
-  const BrazilianResult& r = split_disc().result;
+void expect_strength_from_the_peak_force(const BrazilianResult& r) {
   EXPECT_NEAR(r.tensile_strength,
               2.0 * r.peak_force / (std::numbers::pi * r.diameter * r.thickness),
               1e-9 * r.tensile_strength);
   EXPECT_NEAR(r.diameter, 10e-3, 1e-3);
   EXPECT_NEAR(r.thickness, 5e-3, 0.5e-3);
+}
+
+// One disc, one test: each test is a process of its own under ctest, and the disc's test is
+// the expensive part.
+TEST(Brazilian, RisesPeaksAndSplitsInTensionAlongTheLoadedDiameter) {
+  const BrazilianResult& r = split_disc().result;
+  {
+    SCOPED_TRACE("the curve");
+    expect_rise_peak_and_drop(r);
+  }
+  {
+    SCOPED_TRACE("the split");
+    expect_split_in_tension_along_the_loaded_diameter(r);
+  }
+  {
+    SCOPED_TRACE("the strength");
+    expect_strength_from_the_peak_force(r);
+  }
 }
 
 // The jaws stop while cracks run, so a crack runs at the load that started it. NOT MET
