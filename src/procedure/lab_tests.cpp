@@ -263,36 +263,37 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
   // platens, centred, before the strain control starts. Curved jaws centre the disc
   // themselves, and against their unbreakable zones this servo does not settle (it ends
   // 20,000 steps later at 9x the seating load): they close on the disc at once.
-  const double seat_force = 0.5 * std::numbers::pi * spec.seating_stress * area;
-  const double speed = m.walls[0].velocity.norm();
-  const int max_seating_steps = spec.jaw_radius_ratio > 0.0 ? 0 : spec.max_seating_steps;
-  for (Wall& w : m.walls) {
-    w.velocity.setZero();
-    w.servo.active = true;
-    w.servo.target_stress = seat_force / area;
-    w.servo.relaxation = 0.05;
-    w.servo.max_speed = speed;
-  }
-  int64_t seated_for = 0;
-  for (out.seating_steps = 0; out.seating_steps < max_seating_steps;
-       out.seating_steps += spec.record_every) {
-    cycle(m, spec.record_every);
-    const double f0 = -m.walls[0].force.dot(m.walls[0].normal);
-    const double f1 = -m.walls[1].force.dot(m.walls[1].normal);
-    const bool seated = std::abs(f0 - seat_force) < 0.2 * seat_force &&
-                        std::abs(f1 - seat_force) < 0.2 * seat_force;
-    seated_for = seated ? seated_for + spec.record_every : 0;
-    if (seated_for >= 10 * spec.record_every) break;
-  }
-  out.seating_force = platen_force(m);
-  for (Wall& w : m.walls) w.servo.active = false;
-  m.walls[0].velocity = Vec3(0, 0, speed);
-  m.walls[1].velocity = Vec3(0, 0, -speed);
-  m.cracks.clear(); // cracks count from the strain-controlled loading on
-  if (progress && max_seating_steps > 0) {
-    std::ostringstream msg;
-    msg << "disc seated at " << out.seating_force << " N after " << out.seating_steps << " steps";
-    progress(msg.str());
+  if (spec.jaw_radius_ratio == 0.0) {
+    const double seat_force = 0.5 * std::numbers::pi * spec.seating_stress * area;
+    const double speed = m.walls[0].velocity.norm();
+    for (Wall& w : m.walls) {
+      w.velocity.setZero();
+      w.servo.active = true;
+      w.servo.target_stress = seat_force / area;
+      w.servo.relaxation = 0.05;
+      w.servo.max_speed = speed;
+    }
+    int64_t seated_for = 0;
+    for (out.seating_steps = 0; out.seating_steps < spec.max_seating_steps;
+         out.seating_steps += spec.record_every) {
+      cycle(m, spec.record_every);
+      const double f0 = -m.walls[0].force.dot(m.walls[0].normal);
+      const double f1 = -m.walls[1].force.dot(m.walls[1].normal);
+      const bool seated = std::abs(f0 - seat_force) < 0.2 * seat_force &&
+                          std::abs(f1 - seat_force) < 0.2 * seat_force;
+      seated_for = seated ? seated_for + spec.record_every : 0;
+      if (seated_for >= 10 * spec.record_every) break;
+    }
+    out.seating_force = platen_force(m);
+    for (Wall& w : m.walls) w.servo.active = false;
+    m.walls[0].velocity = Vec3(0, 0, speed);
+    m.walls[1].velocity = Vec3(0, 0, -speed);
+    m.cracks.clear(); // cracks count from the strain-controlled loading on
+    if (progress) {
+      std::ostringstream msg;
+      msg << "disc seated at " << out.seating_force << " N after " << out.seating_steps << " steps";
+      progress(msg.str());
+    }
   }
 
   auto row = [&](CurvePoint& c) { c.axial_stress = c.force / area; };
