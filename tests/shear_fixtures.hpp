@@ -13,6 +13,7 @@
 #include "io/material_file.hpp"
 #include "io/model_state.hpp"
 #include "joint/insert_joint.hpp"
+#include "procedure/direct_shear.hpp"
 #include "procedure/specimen.hpp"
 #include "surface/synthetic.hpp"
 
@@ -86,6 +87,36 @@ inline SyntheticSpec sawtooth_surface(double length, double width, double angle_
   s.angle = angle_deg * std::numbers::pi / 180.0;
   s.wavelength = wavelength;
   return s;
+}
+
+inline void make_bonds_unbreakable(Model& m) {
+  for (ParallelBond& b : m.bonds) b.tensile_strength = b.shear_strength = 1e300;
+}
+
+struct Result {
+  std::vector<ShearRow> rows;
+  ShearSummary summary;
+  Model model;
+};
+
+inline Result shear(Model m, DirectShear spec) {
+  ShearProgress s = start_direct_shear(m, spec);
+  run_direct_shear(m, spec, s);
+  return {s.rows, summarize_shear(s.rows, spec), std::move(m)};
+}
+
+inline double mean_diameter(const Model& m) {
+  double s = 0.0;
+  for (double r : m.particles.r) s += 2.0 * r;
+  return s / static_cast<double>(m.particles.size());
+}
+
+// The row whose shear displacement is nearest ds.
+inline const ShearRow& row_at(const std::vector<ShearRow>& rows, double ds) {
+  const ShearRow* best = &rows.front();
+  for (const ShearRow& r : rows)
+    if (std::abs(r.shear_displacement - ds) < std::abs(best->shear_displacement - ds)) best = &r;
+  return *best;
 }
 
 } // namespace rj::test

@@ -30,27 +30,10 @@ test::JointedBox sawtooth_box() {
           test::sawtooth_surface(0.024, 0.012, 15.0, 0.008), false};
 }
 
-void make_bonds_unbreakable(Model& m) {
-  for (ParallelBond& b : m.bonds) b.tensile_strength = b.shear_strength = 1e300;
-}
-
-struct Result {
-  std::vector<ShearRow> rows;
-  ShearSummary summary;
-  Model model;
-};
-
-Result shear(Model m, DirectShear spec) {
-  ShearProgress s = start_direct_shear(m, spec);
-  run_direct_shear(m, spec, s);
-  return {s.rows, summarize_shear(s.rows, spec), std::move(m)};
-}
-
-double mean_diameter(const Model& m) {
-  double s = 0.0;
-  for (double r : m.particles.r) s += 2.0 * r;
-  return s / static_cast<double>(m.particles.size());
-}
+using test::make_bonds_unbreakable;
+using test::mean_diameter;
+using test::Result;
+using test::shear;
 
 TEST(DirectShear, PlanarJointSlidesAtTanPhiWithoutDilationOrInterlocking) {
   Model m = load_model(test::jointed_box(planar_box()));

@@ -38,7 +38,8 @@ inline void write_run(const fs::path& dir, const RunSpec& s) {
   std::ofstream csv(dir / "curve.csv");
   csv << "time_s,shear_displacement_m,normal_displacement_m,shear_stress_pa,normal_stress_pa,"
          "cracks_tension,cracks_shear,cracks_on_joint,joints_bonded,joints_sticking,"
-         "joints_sliding,joints_open\n";
+         "joints_sliding,joints_open,wall_shear_stress_pa,platen_normal_stress_pa,"
+         "gouge_particles\n";
   csv.precision(17);
   const double residual = s.residual_fraction * s.peak_shear_stress_pa;
   for (int k = 0; k < s.samples; ++k) {
@@ -56,7 +57,7 @@ inline void write_run(const fs::path& dir, const RunSpec& s) {
     csv << d / 1e-4 << ',' << d << ',' << dn << ',' << tau << ',' << s.normal_stress_pa << ','
         << std::lround(s.tension * f) << ',' << std::lround(s.shear * f) << ','
         << std::lround(s.on_joint * f) << ',' << 100 - k << ',' << k / 2 << ',' << k / 3 << ','
-        << k / 4 << '\n';
+        << k / 4 << ',' << tau << ',' << s.normal_stress_pa << ',' << k / 5 << '\n';
   }
   nlohmann::json j = {{"normal_stress_pa", s.normal_stress_pa},
                       {"normal_stiffness_pa_per_m", 0},

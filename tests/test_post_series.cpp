@@ -148,22 +148,23 @@ TEST_F(PostSeries, MalformedCurve) {
   write_run(dir / "r", RunSpec{});
   { std::ofstream(csv, std::ios::app) << "1,2,3\n"; }
   e = error_of([&] { read_run(dir / "r"); });
-  EXPECT_NE(e.find("curve.csv:62: 3 fields, expected 12"), std::string::npos) << e;
+  EXPECT_NE(e.find("curve.csv:62: 3 fields, expected 15"), std::string::npos) << e;
 
   write_run(dir / "r", RunSpec{});
-  { std::ofstream(csv, std::ios::app) << "1,2,abc,4,5,6,7,8,9,10,11,12\n"; }
+  { std::ofstream(csv, std::ios::app) << "1,2,abc,4,5,6,7,8,9,10,11,12,13,14,15\n"; }
   e = error_of([&] { read_run(dir / "r"); });
   EXPECT_NE(e.find("curve.csv:62: normal_displacement_m 'abc' is not a number"), std::string::npos)
       << e;
 
   write_run(dir / "r", RunSpec{});
-  { std::ofstream(csv, std::ios::app) << "1,2,3,nan,5,6,7,8,9,10,11,12\n"; }
+  { std::ofstream(csv, std::ios::app) << "1,2,3,nan,5,6,7,8,9,10,11,12,13,14,15\n"; }
   e = error_of([&] { read_run(dir / "r"); });
   EXPECT_NE(e.find("curve.csv:62: shear_stress_pa is nan (not finite)"), std::string::npos) << e;
 
   std::ofstream(csv) << "time_s,shear_displacement_m,normal_displacement_m,shear_stress_pa,"
                         "normal_stress_pa,cracks_tension,cracks_shear,cracks_on_joint,"
-                        "joints_bonded,joints_sticking,joints_sliding,joints_open\n";
+                        "joints_bonded,joints_sticking,joints_sliding,joints_open,"
+                        "wall_shear_stress_pa,platen_normal_stress_pa,gouge_particles\n";
   e = error_of([&] { read_run(dir / "r"); });
   EXPECT_NE(e.find("no data rows"), std::string::npos) << e;
   fs::remove(csv);

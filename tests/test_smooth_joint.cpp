@@ -51,19 +51,20 @@ TEST(SmoothJoint, ShearGrowsWithStiffnessThenSlipsAtFriction) {
   EXPECT_NEAR(sj.normal_force, fn, 1e-12); // no dilation with psi = 0
 }
 
-TEST(SmoothJoint, DilationRaisesTheNormalForceBySlipTimesTanPsi) {
+TEST(SmoothJoint, DilationAddsToTheOverlapWhileUnbondedAndTurnsWithNoShearLost) {
   SmoothJointProperties p = joint_props();
-  p.dilation_angle = 10.0 * std::numbers::pi / 180.0;
   SmoothJoint sj;
-  const double overlap = 1e-7, kn = p.normal_stiffness * area, ks = p.shear_stiffness * area;
-  const double limit = p.friction * kn * overlap;
-  // One large increment: trial |Fs| = ks s, slip (ks s - mu Fn)/ks.
-  const double s = 3.0 * limit / ks;
-  sj.update(overlap, Vec3(s, 0, 0), area, p);
-  const double slip = (ks * s - limit) / ks;
-  EXPECT_NEAR(sj.dilation, slip * std::tan(p.dilation_angle), 1e-18);
-  EXPECT_NEAR(sj.normal_force, kn * (overlap + slip * std::tan(p.dilation_angle)), 1e-9);
-  EXPECT_NEAR(sj.shear_force.norm(), limit, 1e-12);
+  const double overlap = 1e-7, kn = p.normal_stiffness * area;
+  sj.dilation = 2e-8; // set by the engine from the walls' slide
+  sj.update(overlap, Vec3(1e-9, 0, 0), area, p);
+  EXPECT_NEAR(sj.normal_force, kn * (overlap + 2e-8), 1e-9);
+  // The plane turns 10 degrees about y: the shear force stays in it, as large as before.
+  const double fs = sj.shear_force.norm();
+  const Vec3 n(std::sin(0.1745), 0.0, std::cos(0.1745));
+  sj.turn_to(n);
+  EXPECT_NEAR(sj.shear_force.dot(n), 0.0, 1e-15);
+  EXPECT_NEAR(sj.shear_force.norm(), fs, 1e-12 * fs);
+  EXPECT_EQ(sj.normal, n);
 }
 
 TEST(SmoothJoint, OpensWithoutForceAndForgetsItsShearWhenPulledApart) {

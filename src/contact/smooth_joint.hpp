@@ -2,12 +2,14 @@
 // Smooth joint (Mas Ivars et al. 2011; Itasca's smoothjoint): two particles on opposite sides
 // of a joint interact along the joint plane of unit normal nj, whatever their centre line.
 //   A = pi (lambda min(R1,R2))^2; kn, ks per unit area.
-//   Fn = kn A (dn + dilation)       dn the normal overlap across the joint (geometric)
+//   Fn = kn A (dn + dilation)       dn the normal overlap of the two walls (geometric)
 //   Fs* = Fs - ks A dds             dds the shear displacement increment in the joint plane
-// Unbonded: open (no force) when Fn <= 0; slips when |Fs*| > mu Fn: Fs = mu Fn Fs*/|Fs*|, and
-// dilation opens it by the slip times tan(psi). Bonded: carries tension; breaks in tension when
-// -Fn/A >= sigma_c, in shear when |Fs|/A >= c + (Fn/A) mu, and is unbonded from then on.
-// No moment is carried: the force acts through the centres.
+// Unbonded: open (no force) when Fn <= 0; slips when |Fs*| > mu Fn: Fs = mu Fn Fs*/|Fs*|.
+// The dilation angle psi (roughness below the particle scale) opens the joint by tan(psi)
+// times the walls' slide since the joint was inserted: like dn, a measure of the walls, so it
+// persists through contacts made and lost. Bonded: carries tension, no dilation; breaks in
+// tension when -Fn/A >= sigma_c, in shear when |Fs|/A >= c + (Fn/A) mu, and is unbonded from
+// then on. No moment is carried: the force acts through the centres.
 #include <cmath>
 #include <cstdint>
 #include <utility>
@@ -38,16 +40,28 @@ struct SmoothJoint {
   Vec3 normal = Vec3::UnitZ();     // joint normal, unit, from i's side of the joint to j's
   double normal_force = 0.0;       // N, compression positive
   Vec3 shear_force = Vec3::Zero(); // N, on j, in the joint plane
-  double dilation = 0.0;           // m: opening that slip with dilation has added
+  double dilation = 0.0;           // m: opening that psi adds, tan(psi) x the walls' slide
   double tensile_strength = 0.0;   // Pa, while bonded
   double shear_strength = 0.0;     // Pa (cohesion), while bonded
   bool bonded = false;
   CrackMode broken = CrackMode::none; // how its bond broke, if it had one
   JointState state = JointState::open;
 
+  // The joint plane turns to a new unit normal (from i's side to j's): the shear force turns
+  // with it, its magnitude kept.
+  void turn_to(const Vec3& n) {
+    const double fs = shear_force.norm();
+    normal = n;
+    if (fs == 0.0) return;
+    shear_force -= shear_force.dot(n) * n;
+    const double in_plane = shear_force.norm();
+    shear_force *= in_plane > 0.0 ? fs / in_plane : 0.0;
+  }
+
   // Advances the joint by one step: overlap is the normal overlap across the joint (m, > 0
   // pressed together), shear the displacement increment of j relative to i in the joint plane
-  // (m), area the contact area (m2). Returns the force on j (i gets the opposite).
+  // (m), area the contact area (m2); the dilation is set beforehand. Returns the force on j
+  // (i gets the opposite).
   Vec3 update(double overlap, const Vec3& shear, double area, const SmoothJointProperties& p) {
     const double kn = p.normal_stiffness * area, ks = p.shear_stiffness * area;
     const Vec3 trial = shear_force - ks * shear;
@@ -72,13 +86,11 @@ struct SmoothJoint {
     const double fs = shear_force.norm();
     if (fs > limit) {
       shear_force *= fs > 0.0 ? limit / fs : 0.0;
-      const double slip = ks > 0.0 ? (fs - limit) / ks : 0.0;
-      dilation += slip * std::tan(p.dilation_angle);
       state = JointState::sliding;
     } else {
       state = JointState::sticking;
     }
-    normal_force = kn * (overlap + dilation);
+    normal_force = fn;
     return normal_force * normal + shear_force;
   }
 
@@ -94,7 +106,6 @@ struct SmoothJoint {
   void separate() {
     normal_force = 0.0;
     shear_force.setZero();
-    dilation = 0.0;
     state = JointState::open;
   }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace rj {
@@ -30,6 +31,13 @@ double JointSurface::distance(const Vec3& p) const {
   if (!hit) throw std::runtime_error("the joint surface has a hole under a particle");
   // The vertical height times the normal's vertical part is the distance to the plane.
   return std::abs(q.z() - hit->z) * hit->normal.z();
+}
+
+JointSurface::Point JointSurface::at(const Vec3& p) const noexcept {
+  const Vec3 q = clamp_to_footprint(p);
+  const auto hit = locator.under(q.x(), q.y());
+  if (!hit) return {std::numeric_limits<double>::quiet_NaN(), Vec3::UnitZ()};
+  return {hit->z, hit->normal};
 }
 
 Vec3 JointSurface::normal_between(const Vec3& lower, const Vec3& upper) const {

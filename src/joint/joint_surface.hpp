@@ -27,6 +27,15 @@ struct JointSurface {
   // segment's midpoint.
   Vec3 normal_between(const Vec3& lower, const Vec3& upper) const;
 
+  // The surface over the plan position of p: its height and its triangle's upward unit
+  // normal. Points beyond the footprint take the nearest edge's triangle; over a hole the
+  // height is NaN (called inside the parallel contact loop, so it does not throw).
+  struct Point {
+    double z;
+    Vec3 normal;
+  };
+  Point at(const Vec3& p) const noexcept;
+
 private:
   // (x, y) moved inside the footprint, so that every query finds a triangle.
   Vec3 clamp_to_footprint(const Vec3& p) const;

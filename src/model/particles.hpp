@@ -10,6 +10,7 @@ namespace rj {
 
 enum ParticleFlag : uint8_t {
   fixed_motion = 1, // velocity and spin prescribed, not integrated
+  gouge = 2,        // lost its last bond during the run: a free grain, on neither side
 };
 
 struct Particles {
@@ -27,7 +28,7 @@ struct Particles {
   std::vector<double> inertia; // inertial moment of inertia (kg m2)
   std::vector<uint32_t> id;    // stable identity; indices change when particles are reordered
   std::vector<uint8_t> flags;
-  std::vector<int8_t> side; // side of the joint: -1 below, +1 above, 0 none
+  std::vector<int8_t> side; // side of the joint: -1 below, +1 above, 0 none (or gouge)
   // Distance from the joint surface when the joint was inserted (m, >= 0).
   std::vector<double> joint_distance;
 

@@ -122,7 +122,8 @@ std::vector<CurveSample> read_curve_csv(const fs::path& file) {
     double v[kCurveColumns.size()];
     for (size_t i = 0; i < kCurveColumns.size(); ++i)
       v[i] = number(file, line_no, kCurveColumns[i], f[i]);
-    curve.push_back({v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10], v[11]});
+    curve.push_back({v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10], v[11],
+                     v[12], v[13], v[14]});
   }
   if (curve.empty()) throw std::runtime_error(file.string() + ": no data rows after the header");
   return curve;

@@ -10,10 +10,11 @@
 namespace rj::post {
 
 // The columns of curve.csv, in file order.
-inline constexpr std::array<const char*, 12> kCurveColumns = {
+inline constexpr std::array<const char*, 15> kCurveColumns = {
     "time_s",           "shear_displacement_m", "normal_displacement_m", "shear_stress_pa",
     "normal_stress_pa", "cracks_tension",       "cracks_shear",          "cracks_on_joint",
-    "joints_bonded",    "joints_sticking",      "joints_sliding",        "joints_open"};
+    "joints_bonded",    "joints_sticking",      "joints_sliding",        "joints_open",
+    "wall_shear_stress_pa", "platen_normal_stress_pa", "gouge_particles"};
 
 // The columns of series.csv, in file order.
 inline constexpr std::array<const char*, 10> kSeriesColumns = {
@@ -30,6 +31,7 @@ struct CurveSample {
   double shear_stress_pa = 0, normal_stress_pa = 0;
   double cracks_tension = 0, cracks_shear = 0, cracks_on_joint = 0;
   double joints_bonded = 0, joints_sticking = 0, joints_sliding = 0, joints_open = 0;
+  double wall_shear_stress_pa = 0, platen_normal_stress_pa = 0, gouge_particles = 0;
 };
 
 struct CrackCounts {

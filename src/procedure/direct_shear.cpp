@@ -182,6 +182,13 @@ ShearRow read_stresses(const Model& m, const ShearProgress& s) {
   }
   r.shear_stress = -across.x() / area;
   r.normal_stress = across.z() / area;
+  // The same loads as the box feels them: its upper walls push the block along x, the platen
+  // holds it down (each wall's force is the particles' push on it).
+  Vec3 box = Vec3::Zero();
+  for (const Wall& w : m.walls)
+    if (is_upper_side(w.name) || w.name == "top") box += w.force;
+  r.wall_shear_stress = -box.x() / area;
+  r.platen_normal_stress = box.z() / area;
   return r;
 }
 
@@ -201,6 +208,7 @@ ShearRow read_shear_box(const Model& m, const ShearProgress& s) {
     r.joints_sliding += j.state == JointState::sliding;
     r.joints_open += j.state == JointState::open;
   }
+  for (uint8_t f : m.particles.flags) r.gouge_particles += (f & gouge) != 0;
   return r;
 }
 
@@ -281,6 +289,7 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
       const ShearRow at = read_stresses(m, s);
       s.row_sums[0] += at.shear_displacement, s.row_sums[1] += at.normal_displacement;
       s.row_sums[2] += at.shear_stress, s.row_sums[3] += at.normal_stress;
+      s.row_sums[4] += at.wall_shear_stress, s.row_sums[5] += at.platen_normal_stress;
       ++s.row_steps;
       if (at.shear_displacement >= s.rows_done * row_step * (1.0 - 1e-12)) {
         // The counts (cracks, joint states) only when a row is recorded.
@@ -288,6 +297,7 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
         const double n = static_cast<double>(s.row_steps);
         now.shear_displacement = s.row_sums[0] / n, now.normal_displacement = s.row_sums[1] / n;
         now.shear_stress = s.row_sums[2] / n, now.normal_stress = s.row_sums[3] / n;
+        now.wall_shear_stress = s.row_sums[4] / n, now.platen_normal_stress = s.row_sums[5] / n;
         s.row_sums = {};
         s.row_steps = 0;
         s.rows.push_back(now);

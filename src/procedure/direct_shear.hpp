@@ -5,8 +5,9 @@
 // sigma_n = sigma_n0 + K dn (CNS). Phases: consolidate to sigma_n0, then shear.
 //
 // Stresses are over the area the two halves still share, (L - ds) W (the corrected area), and
-// come from the forces of the smooth joints on the upper block: with joint-side checking they
-// are the whole load between the blocks.
+// come from the forces of the smooth joints on the upper block (with joint-side checking they
+// are the whole load between the blocks, until gouge carries some of it) and, measured
+// independently, from the upper box's walls and the platen.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -39,8 +40,11 @@ struct ShearRow {
   double time = 0.0;                // s since the shear phase began
   double shear_displacement = 0.0;  // m
   double normal_displacement = 0.0; // m, dilation positive (the platen's rise since shear began)
-  double shear_stress = 0.0;        // Pa
-  double normal_stress = 0.0;       // Pa
+  double shear_stress = 0.0;        // Pa, from the forces across the joint
+  double normal_stress = 0.0;       // Pa, from the forces across the joint
+  double wall_shear_stress = 0.0;   // Pa, from the upper box's walls on the upper block
+  double platen_normal_stress = 0.0; // Pa, from the platen, over the same shared area
+  int64_t gouge_particles = 0;      // particles freed of all their bonds
   int64_t cracks_tension = 0, cracks_shear = 0, cracks_on_joint = 0;
   int64_t joints_bonded = 0, joints_sticking = 0, joints_sliding = 0, joints_open = 0;
 };
@@ -61,10 +65,10 @@ struct ShearProgress {
   double lower_length = 0.0, width = 0.0; // m, the box's inner size in plan
   int64_t cracks_before = 0;              // cracks present when the test began
   int rows_done = 0;                      // curve rows recorded
-  // Sums of ds, dn, tau and sigma_n over the steps since the last row: a row holds their
-  // means, as a logger that averages between samples, so the block's small vibration does
-  // not show as noise on the curve.
-  std::array<double, 4> row_sums{};
+  // Sums of ds, dn, tau and sigma_n (the joint's, then the walls') over the steps since the
+  // last row: a row holds their means, as a logger that averages between samples, so the
+  // block's small vibration does not show as noise on the curve.
+  std::array<double, 6> row_sums{};
   int64_t row_steps = 0;
   std::vector<ShearRow> rows;
 };

@@ -18,7 +18,7 @@ namespace rj {
 const char* const shear_curve_header =
     "time_s,shear_displacement_m,normal_displacement_m,shear_stress_pa,normal_stress_pa,"
     "cracks_tension,cracks_shear,cracks_on_joint,joints_bonded,joints_sticking,joints_sliding,"
-    "joints_open";
+    "joints_open,wall_shear_stress_pa,platen_normal_stress_pa,gouge_particles";
 
 namespace {
 
@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-constexpr int run_format = 1;
+constexpr int run_format = 2; // 2: curve rows of 15 values
 
 json options_json(const ShearRunOptions& o, bool series) {
   const DirectShear& t = o.test;
@@ -100,11 +100,14 @@ std::vector<double> row_values(const ShearRow& r) {
           static_cast<double>(r.joints_bonded),
           static_cast<double>(r.joints_sticking),
           static_cast<double>(r.joints_sliding),
-          static_cast<double>(r.joints_open)};
+          static_cast<double>(r.joints_open),
+          r.wall_shear_stress,
+          r.platen_normal_stress,
+          static_cast<double>(r.gouge_particles)};
 }
 
 ShearRow row_from(const std::vector<double>& v) {
-  if (v.size() != 12) throw std::runtime_error("a curve row needs 12 values");
+  if (v.size() != 15) throw std::runtime_error("a curve row needs 15 values");
   ShearRow r;
   r.time = v[0], r.shear_displacement = v[1], r.normal_displacement = v[2];
   r.shear_stress = v[3], r.normal_stress = v[4];
@@ -112,6 +115,8 @@ ShearRow row_from(const std::vector<double>& v) {
   r.cracks_on_joint = static_cast<int64_t>(v[7]), r.joints_bonded = static_cast<int64_t>(v[8]);
   r.joints_sticking = static_cast<int64_t>(v[9]), r.joints_sliding = static_cast<int64_t>(v[10]);
   r.joints_open = static_cast<int64_t>(v[11]);
+  r.wall_shear_stress = v[12], r.platen_normal_stress = v[13];
+  r.gouge_particles = static_cast<int64_t>(v[14]);
   return r;
 }
 
@@ -145,7 +150,7 @@ ShearProgress progress_from(const json& j, const fs::path& file) {
     s.phase_steps = j.at("phase_steps").get<int64_t>();
     s.window_stress = j.at("window_stress_pa").get<double>();
     s.window_joint_stress = j.at("window_joint_stress_pa").get<double>();
-    s.row_sums = j.at("row_sums").get<std::array<double, 4>>();
+    s.row_sums = j.at("row_sums").get<std::array<double, 6>>();
     s.row_steps = j.at("row_steps").get<int64_t>();
     s.velocity = j.at("velocity_m_per_s").get<double>();
     s.ramp_steps = j.at("ramp_steps").get<int64_t>();
@@ -168,12 +173,15 @@ std::string curve_csv(const std::vector<ShearRow>& rows) {
   std::string out = std::string(shear_curve_header) + "\n";
   char line[512];
   for (const ShearRow& r : rows) {
-    std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g,%.9g,%.9g,%ld,%ld,%ld,%ld,%ld,%ld,%ld\n",
+    std::snprintf(line, sizeof line,
+                  "%.9g,%.9g,%.9g,%.9g,%.9g,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%.9g,%.9g,%ld\n",
                   r.time, r.shear_displacement, r.normal_displacement, r.shear_stress,
                   r.normal_stress, static_cast<long>(r.cracks_tension),
                   static_cast<long>(r.cracks_shear), static_cast<long>(r.cracks_on_joint),
                   static_cast<long>(r.joints_bonded), static_cast<long>(r.joints_sticking),
-                  static_cast<long>(r.joints_sliding), static_cast<long>(r.joints_open));
+                  static_cast<long>(r.joints_sliding), static_cast<long>(r.joints_open),
+                  r.wall_shear_stress, r.platen_normal_stress,
+                  static_cast<long>(r.gouge_particles));
     out += line;
   }
   return out;

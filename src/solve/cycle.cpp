@@ -7,6 +7,7 @@
 #include <tuple>
 #include <vector>
 
+#include "joint/joint_surface.hpp"
 #include "solve/neighbors.hpp"
 
 namespace rj {
@@ -62,10 +63,12 @@ public:
         bond_inv_ratio_(1.0 / m.material.bond.stiffness_ratio),
         joint_area_factor_(std::numbers::pi * m.material.bond.radius_multiplier *
                            m.material.bond.radius_multiplier),
+        tan_dilation_(std::tan(m.material.smooth_joint.dilation_angle)),
         broken_(static_cast<size_t>(omp_get_max_threads())),
         broken_joints_(static_cast<size_t>(omp_get_max_threads())) {}
 
-  void run() {
+  // Returns whether a particle became gouge (its pairs must be listed anew).
+  bool run() {
     const size_t n = p_.size();
     const size_t blocks = in_.block_begin.size() - 1;
     const bool has_leftovers = in_.block_pairs.back() < in_.pairs.size();
@@ -97,6 +100,7 @@ public:
       for (size_t a = 0; a < n; a += chunk) integrate(a, std::min(n, a + chunk));
     }
     finish();
+    return free_fragments();
   }
 
 private:
@@ -156,9 +160,16 @@ private:
     p_.t[i] -= moment + k.arm_i * nf;
   }
 
-  // A pair across the joint: a smooth joint, with its normal overlap measured from the
-  // particles' distances to the joint when it was inserted, so that it means the same for a
-  // joint made then or during the run.
+  // A pair across the joint: a smooth joint between the two walls that its particles carry.
+  // Each particle carries the piece of the joint surface next to it, as it was at insertion,
+  // moved with the particle since (x - x0). At the contact point c, the wall of the lower
+  // particle stands at height z_lo = s(c - u_lo) + u_lo.z and that of the upper at
+  // z_up = s(c - u_up) + u_up.z (s the surface's height over a plan position, u = x - x0):
+  // the walls interpenetrate by z_lo - z_up along the vertical, which is
+  // (z_lo - z_up) n.z along the normal n of the facets in contact (the mean of the two walls'
+  // facet normals there). On a plane this is today's (u_lo - u_up).n exactly; on a rough
+  // surface it follows both walls past every apex, where a normal frozen at the first touch
+  // would extend a facet's plane for ever.
   void joint_update(const Pair& pair, int tid) {
     SmoothJoint& sj = m_.smooth_joints[pair.joint];
     const uint32_t i = pair.i, j = pair.j;
@@ -176,21 +187,29 @@ private:
       // joint at the edge of touching would otherwise switch on and off from step to step.
       area *= std::min(1.0, (reach - std::sqrt(d2)) / (SmoothJoint::area_ramp * rmin));
     }
-    // The blocks' approach along the joint normal since the joint was inserted: zero then,
-    // and the same measure for a joint made then or during the run, whatever the faces'
-    // orientations (the distances to the surface are this for a single plane).
-    const Vec3 approach = (p_.x[i] - p_.x0[i]) - (p_.x[j] - p_.x0[j]);
-    const double overlap = approach.dot(sj.normal);
+    // The contact point divides the centre line as the surface did at insertion.
+    const double di = p_.joint_distance[i], dj = p_.joint_distance[j];
+    const Vec3 c = p_.x[i] + (di + dj > 0.0 ? di / (di + dj) : 0.5) * d;
+    const bool i_lower = p_.side[i] < p_.side[j];
+    const uint32_t lo = i_lower ? i : j, up = i_lower ? j : i;
+    const Vec3 u_lo = p_.x[lo] - p_.x0[lo], u_up = p_.x[up] - p_.x0[up];
+    const JointSurface::Point wall_lo = m_.joint->at(c - u_lo), wall_up = m_.joint->at(c - u_up);
+    if (!std::isfinite(wall_lo.z) || !std::isfinite(wall_up.z)) { // over a hole: no walls
+      sj.separate();
+      return;
+    }
+    const Vec3 up_normal = (wall_lo.normal + wall_up.normal).normalized();
+    const double overlap = ((wall_lo.z + u_lo.z()) - (wall_up.z + u_up.z())) * up_normal.z();
+    sj.turn_to(i_lower ? up_normal : Vec3(-up_normal));
+    // Sub-particle roughness: the joint opens by tan(psi) times the walls' slide.
+    const Vec3 slid = u_up - u_lo;
+    sj.dilation = tan_dilation_ * (slid - slid.dot(up_normal) * up_normal).norm();
     const Vec3 dv = (p_.v[j] - p_.v[i]) * dt_;
     const Vec3 shear = dv - dv.dot(sj.normal) * sj.normal;
     const bool was_bonded = sj.bonded;
     const Vec3 force = sj.update(overlap, shear, area, mat_.smooth_joint);
-    if (was_bonded && !sj.bonded) {
-      const double di = p_.joint_distance[i], dj = p_.joint_distance[j];
-      const double t = di + dj > 0.0 ? di / (di + dj) : 0.5;
-      broken_joints_[tid].push_back(
-          {static_cast<uint32_t>(pair.joint), p_.x[i] + t * d, sj.normal});
-    }
+    if (was_bonded && !sj.bonded)
+      broken_joints_[tid].push_back({static_cast<uint32_t>(pair.joint), c, sj.normal});
     p_.f[j] += force;
     p_.f[i] -= force;
   }
@@ -273,6 +292,51 @@ private:
     ++m_.step;
   }
 
+  // A particle of a jointed specimen that has just lost its last bond (parallel bond or bonded
+  // smooth joint) no longer carries a piece of the joint's wall: it becomes gouge, on neither
+  // side, so its pairs are ordinary contacts with friction and it is damped like any free
+  // particle. A fragment of several grains still bonded together keeps its side.
+  bool free_fragments() {
+    std::vector<uint32_t> candidates;
+    auto ends_of = [&](const std::vector<std::vector<BrokenBond>>& per_thread, bool joint) {
+      for (const auto& list : per_thread)
+        for (const BrokenBond& b : list) {
+          const uint32_t i = joint ? m_.smooth_joints[b.bond].i : m_.bonds[b.bond].i;
+          const uint32_t j = joint ? m_.smooth_joints[b.bond].j : m_.bonds[b.bond].j;
+          for (uint32_t k : {i, j})
+            if (p_.side[k] != 0) candidates.push_back(k);
+        }
+    };
+    ends_of(broken_, false);
+    ends_of(broken_joints_, true);
+    if (candidates.empty()) return false;
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    std::vector<bool> bonded(candidates.size(), false);
+    auto mark = [&](uint32_t k) {
+      const auto it = std::lower_bound(candidates.begin(), candidates.end(), k);
+      if (it != candidates.end() && *it == k) bonded[it - candidates.begin()] = true;
+    };
+    for (const ParallelBond& b : m_.bonds)
+      if (b.intact()) {
+        mark(b.i);
+        mark(b.j);
+      }
+    for (const SmoothJoint& sj : m_.smooth_joints)
+      if (sj.bonded) {
+        mark(sj.i);
+        mark(sj.j);
+      }
+    bool freed = false;
+    for (size_t c = 0; c < candidates.size(); ++c) {
+      if (bonded[c]) continue;
+      p_.side[candidates[c]] = 0;
+      p_.flags[candidates[c]] |= gouge;
+      freed = true;
+    }
+    return freed;
+  }
+
   // ends(index) gives the broken link's particles, mode and whether it lies on the joint.
   template <class Ends>
   void record_cracks(const std::vector<std::vector<BrokenBond>>& per_thread, const Ends& ends) {
@@ -302,6 +366,7 @@ private:
   const double dt_;
   const double contact_inv_ratio_, bond_inv_ratio_;
   const double joint_area_factor_; // smooth-joint area / min(R1,R2)^2
+  const double tan_dilation_;      // tan(psi) of the smooth joints
   std::vector<std::vector<BrokenBond>> broken_, broken_joints_;
 };
 
@@ -309,7 +374,9 @@ private:
 
 void step(Model& m) {
   update_neighbors(m);
-  Stepper(m).run();
+  // New gouge: its smooth joints become contacts at once, and a state saved after this step
+  // holds the lists it was computed with.
+  if (Stepper(m).run()) rebuild_neighbors(m, true);
 }
 
 void cycle(Model& m, int64_t n) {
