@@ -21,16 +21,16 @@ namespace rj::test {
 
 struct JointedBox {
   std::string name;
-  Vec3 size;                  // m
-  double rmin = 4e-4;         // m
-  SyntheticSpec surface;      // placed at mid-height
+  Vec3 size;             // m
+  double rmin = 4e-4;    // m
+  SyntheticSpec surface; // placed at mid-height
   bool bonded_joint = false;
 };
 
 // The granite of the samples, with smooth-joint properties for the tests.
 inline MaterialFile test_granite() {
-  MaterialFile f =
-      read_material_file(std::filesystem::path(RJ_SOURCE_DIR) / "samples/calibration/granite-calibrated.ini");
+  MaterialFile f = read_material_file(std::filesystem::path(RJ_SOURCE_DIR) /
+                                      "samples/calibration/granite-calibrated.ini");
   f.material.smooth_joint.normal_stiffness = 5e13;
   f.material.smooth_joint.shear_stiffness = 2e13;
   f.material.smooth_joint.friction = std::tan(30.0 * std::numbers::pi / 180.0);

@@ -225,6 +225,35 @@ TEST(DirectShear, BondedJointPeaksAboveTheUnbondedOneAndFallsToItsResidual) {
                   unbonded.summary.residual_normal_stress);
 }
 
+// The joint lets go in the middle of the shear (its stiffness is switched off, as when the
+// block loses contact past an apex): the test stops with an instability at the next row, and
+// reports no strength from what follows.
+TEST(DirectShear, StopsWithAnInstabilityWhenTheJointLosesItsLoad) {
+  Model m = load_model(test::jointed_box(planar_box()));
+  make_bonds_unbreakable(m);
+  DirectShear spec;
+  spec.normal_stress = 2e6;
+  spec.shear_displacement = 4e-4;
+  spec.step_displacement = 2e-4 * 4e-4;
+  spec.rows = 20;
+  spec.ramp_displacement = 2e-5;
+  ShearProgress s = start_direct_shear(m, spec);
+  ShearEvents ev;
+  ev.row = [&](const ShearRow&) {
+    if (s.rows_done == 10) m.material.smooth_joint.normal_stiffness = 0.0;
+  };
+  try {
+    run_direct_shear(m, spec, s, ev);
+    FAIL() << "no instability reported";
+  } catch (const ShearInstability& e) {
+    EXPECT_NE(std::string(e.what()).find("lost its load"), std::string::npos) << e.what();
+  }
+  ASSERT_EQ(s.rows_done, 11);
+  EXPECT_NEAR(s.rows[9].normal_stress, spec.normal_stress, 0.02 * spec.normal_stress);
+  EXPECT_LT(s.rows.back().normal_stress, 0.05 * spec.normal_stress);
+  EXPECT_NE(s.phase, ShearProgress::Phase::done);
+}
+
 TEST(DirectShear, ResumedRunEqualsTheUninterruptedOne) {
   namespace fs = std::filesystem;
   const fs::path base = fs::temp_directory_path() / ("rj_resume_" + std::to_string(::getpid()));

@@ -177,7 +177,6 @@ vtk::PolyData model_to_polydata(const Model& m) {
                                               m.reorder ? 1 : 0});
   w.field("seed", std::vector<uint64_t>{m.seed});
   w.field("gravity_m_per_s2", std::vector<double>{m.gravity.x(), m.gravity.y(), m.gravity.z()}, 3);
-  w.field_vec3("frame_velocity_m_per_s", {m.frame_velocity_below, m.frame_velocity_above});
   w.field("material", material_values(m.material));
 
   // Walls.
@@ -380,10 +379,8 @@ Model model_from_polydata(const vtk::PolyData& d, const std::string& what) {
   m.seed = r.field<uint64_t>("seed", 1)[0];
   const auto& g = r.field<double>("gravity_m_per_s2", 1, 3);
   m.gravity = Vec3(g[0], g[1], g[2]);
-  if (d.find_field_array("frame_velocity_m_per_s")) {
-    const auto fv = r.field_vec3("frame_velocity_m_per_s", 2);
-    m.frame_velocity_below = fv[0], m.frame_velocity_above = fv[1];
-  }
+  // Older files carry the shear box's block frames (frame_velocity_m_per_s): damping frames
+  // now come from the bond clusters, so those are ignored.
   m.material =
       material_from(r.field<double>("material", r.field_tuples("material") >= 20 ? 20 : 14));
 

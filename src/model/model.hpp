@@ -57,6 +57,14 @@ struct Interactions {
   std::vector<WallContact> wall_contacts; // sorted by particle
   std::vector<Vec3> wall_point_at_build;  // each wall's point at the last build
   bool built = false;
+  // Damping frames (derived from the bonds, never saved): each particle's cluster of grains
+  // joined by intact parallel bonds, labelled by the cluster's first particle, or no_cluster
+  // for a grain on its own; rebuilt when the bonds change or the particles are renumbered.
+  static constexpr uint32_t no_cluster = UINT32_MAX;
+  std::vector<uint32_t> cluster;
+  bool clusters_current = false;
+  std::vector<Vec3> cluster_velocity; // by label: the cluster's mean velocity this step (m/s)
+  std::vector<double> cluster_mass;   // by label (kg); scratch of the same sums
 };
 
 struct Model {
@@ -73,11 +81,10 @@ struct Model {
   std::vector<AppliedLoad> loads;
   Material material;
   Vec3 gravity = Vec3::Zero(); // m/s2
-  // Local damping acts on each particle's motion relative to the block it belongs to: the
-  // particles below the joint (side -1) and above it (side +1) move with these velocities
-  // (m/s) when a shear box carries them. Damping absolute velocities instead would drag a
-  // block that moves as a whole, as the forces on its particles fluctuate.
-  Vec3 frame_velocity_below = Vec3::Zero(), frame_velocity_above = Vec3::Zero();
+  // Local damping acts on each particle's motion relative to its bond cluster's mean motion
+  // in a jointed specimen (Interactions::cluster), absolute velocities otherwise and for a
+  // grain on its own. Damping absolute velocities would drag a block that moves as a whole,
+  // as the forces on its particles fluctuate.
 
   double time = 0.0; // s
   int64_t step = 0;

@@ -10,11 +10,21 @@
 namespace rj::post {
 
 // The columns of curve.csv, in file order.
-inline constexpr std::array<const char*, 15> kCurveColumns = {
-    "time_s",           "shear_displacement_m", "normal_displacement_m", "shear_stress_pa",
-    "normal_stress_pa", "cracks_tension",       "cracks_shear",          "cracks_on_joint",
-    "joints_bonded",    "joints_sticking",      "joints_sliding",        "joints_open",
-    "wall_shear_stress_pa", "platen_normal_stress_pa", "gouge_particles"};
+inline constexpr std::array<const char*, 15> kCurveColumns = {"time_s",
+                                                              "shear_displacement_m",
+                                                              "normal_displacement_m",
+                                                              "shear_stress_pa",
+                                                              "normal_stress_pa",
+                                                              "cracks_tension",
+                                                              "cracks_shear",
+                                                              "cracks_on_joint",
+                                                              "joints_bonded",
+                                                              "joints_sticking",
+                                                              "joints_sliding",
+                                                              "joints_open",
+                                                              "wall_shear_stress_pa",
+                                                              "platen_normal_stress_pa",
+                                                              "gouge_particles"};
 
 // The columns of series.csv, in file order.
 inline constexpr std::array<const char*, 10> kSeriesColumns = {

@@ -281,9 +281,6 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
       const double speed = s.velocity * 0.5 * (1.0 - std::cos(std::numbers::pi * ramped));
       for (Wall& w : m.walls)
         if (is_upper_side(w.name)) w.velocity = Vec3(speed, 0.0, 0.0);
-      // The upper block is damped in the frame of its box: the walls along x, the platen
-      // along z, so that neither the shear nor the dilation is resisted by the damping.
-      m.frame_velocity_above = Vec3(speed, 0.0, top.velocity.z());
       step(m);
       ++s.phase_steps;
       const ShearRow at = read_stresses(m, s);
@@ -303,11 +300,18 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
         s.rows.push_back(now);
         ++s.rows_done;
         if (events.row) events.row(now);
+        if (s.phase_steps > s.ramp_steps && now.normal_stress < 0.05 * top.servo.target_stress) {
+          std::ostringstream msg;
+          msg << "the joint lost its load at " << now.shear_displacement * 1e3
+              << " mm of shear (sigma_n " << now.normal_stress / 1e6 << " MPa against "
+              << top.servo.target_stress / 1e6
+              << " MPa): the upper block fell or jumped, an instability, so the test stopped";
+          throw ShearInstability(msg.str());
+        }
       }
       if (s.rows_done >= spec.rows) {
         s.phase = Phase::done;
         for (Wall& w : m.walls) w.velocity.setZero();
-        m.frame_velocity_above.setZero();
         top.servo.active = false;
         if (events.phase_change) events.phase_change("sheared");
         break;

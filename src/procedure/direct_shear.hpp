@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -37,14 +38,14 @@ struct DirectShear {
 // One row of the shear curve (SI units). Displacements and stresses are the means over the
 // steps since the previous row; counts are those at the row's step.
 struct ShearRow {
-  double time = 0.0;                // s since the shear phase began
-  double shear_displacement = 0.0;  // m
-  double normal_displacement = 0.0; // m, dilation positive (the platen's rise since shear began)
-  double shear_stress = 0.0;        // Pa, from the forces across the joint
-  double normal_stress = 0.0;       // Pa, from the forces across the joint
-  double wall_shear_stress = 0.0;   // Pa, from the upper box's walls on the upper block
+  double time = 0.0;                 // s since the shear phase began
+  double shear_displacement = 0.0;   // m
+  double normal_displacement = 0.0;  // m, dilation positive (the platen's rise since shear began)
+  double shear_stress = 0.0;         // Pa, from the forces across the joint
+  double normal_stress = 0.0;        // Pa, from the forces across the joint
+  double wall_shear_stress = 0.0;    // Pa, from the upper box's walls on the upper block
   double platen_normal_stress = 0.0; // Pa, from the platen, over the same shared area
-  int64_t gouge_particles = 0;      // particles freed of all their bonds
+  int64_t gouge_particles = 0;       // particles freed of all their bonds
   int64_t cracks_tension = 0, cracks_shear = 0, cracks_on_joint = 0;
   int64_t joints_bonded = 0, joints_sticking = 0, joints_sliding = 0, joints_open = 0;
 };
@@ -88,8 +89,16 @@ struct ShearEvents {
   std::function<void(const std::string&)> phase_change; // "consolidated ...", "sheared ..."
 };
 
+// The joint lost its load in the middle of the shear: the block fell or jumped, and what
+// follows is no quasi-static test (a spike when it lands is no strength).
+struct ShearInstability : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // Runs the test from where the progress stands to its end (or until after_step says stop).
-// Throws std::runtime_error when consolidation does not reach the normal stress.
+// Throws std::runtime_error when consolidation does not reach the normal stress, and
+// ShearInstability (after the row that shows it) when a curve row's normal stress across the
+// joint falls below a twentieth of the platen's target once the upper half is up to speed.
 void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
                       const ShearEvents& events = {});
 

@@ -174,13 +174,12 @@ std::string curve_csv(const std::vector<ShearRow>& rows) {
   char line[512];
   for (const ShearRow& r : rows) {
     std::snprintf(line, sizeof line,
-                  "%.9g,%.9g,%.9g,%.9g,%.9g,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%.9g,%.9g,%ld\n",
-                  r.time, r.shear_displacement, r.normal_displacement, r.shear_stress,
-                  r.normal_stress, static_cast<long>(r.cracks_tension),
-                  static_cast<long>(r.cracks_shear), static_cast<long>(r.cracks_on_joint),
-                  static_cast<long>(r.joints_bonded), static_cast<long>(r.joints_sticking),
-                  static_cast<long>(r.joints_sliding), static_cast<long>(r.joints_open),
-                  r.wall_shear_stress, r.platen_normal_stress,
+                  "%.9g,%.9g,%.9g,%.9g,%.9g,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%.9g,%.9g,%ld\n", r.time,
+                  r.shear_displacement, r.normal_displacement, r.shear_stress, r.normal_stress,
+                  static_cast<long>(r.cracks_tension), static_cast<long>(r.cracks_shear),
+                  static_cast<long>(r.cracks_on_joint), static_cast<long>(r.joints_bonded),
+                  static_cast<long>(r.joints_sticking), static_cast<long>(r.joints_sliding),
+                  static_cast<long>(r.joints_open), r.wall_shear_stress, r.platen_normal_stress,
                   static_cast<long>(r.gouge_particles));
     out += line;
   }
@@ -381,7 +380,12 @@ bool run_member(const fs::path& dir, const ShearRunOptions& o, Budget& budget, c
     }
     return true;
   };
-  run_direct_shear(m, spec, s, ev);
+  try {
+    run_direct_shear(m, spec, s, ev);
+  } catch (const ShearInstability& e) {
+    checkpoint(); // the state and the curve up to the instability, to look at
+    throw ShearInstability(tag + e.what() + " (checkpoint and curve.csv in " + dir.string() + ")");
+  }
   if (stopped && s.phase != ShearProgress::Phase::done) {
     checkpoint();
     if (log) log(tag + "stopped at step " + std::to_string(m.step) + "; continue with --resume");

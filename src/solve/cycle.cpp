@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "joint/joint_surface.hpp"
+#include "solve/clusters.hpp"
 #include "solve/neighbors.hpp"
 
 namespace rj {
@@ -64,12 +65,13 @@ public:
         joint_area_factor_(std::numbers::pi * m.material.bond.radius_multiplier *
                            m.material.bond.radius_multiplier),
         tan_dilation_(std::tan(m.material.smooth_joint.dilation_angle)),
-        broken_(static_cast<size_t>(omp_get_max_threads())),
+        frames_(m.joint != nullptr), broken_(static_cast<size_t>(omp_get_max_threads())),
         broken_joints_(static_cast<size_t>(omp_get_max_threads())) {}
 
   // Returns whether a particle became gouge (its pairs must be listed anew).
   bool run() {
     const size_t n = p_.size();
+    if (frames_) cluster_velocities();
     const size_t blocks = in_.block_begin.size() - 1;
     const bool has_leftovers = in_.block_pairs.back() < in_.pairs.size();
     // Small models run on one thread: a barrier costs more than their whole step.
@@ -249,9 +251,10 @@ private:
         p_.x[k] += p_.v[k] * dt_;
         continue;
       }
-      const Vec3 relative = p_.side[k] == 0 ? p_.v[k]
-                                            : p_.v[k] - (p_.side[k] > 0 ? m_.frame_velocity_above
-                                                                        : m_.frame_velocity_below);
+      const uint32_t cluster = frames_ ? in_.cluster[k] : Interactions::no_cluster;
+      const Vec3 relative = cluster == Interactions::no_cluster
+                                ? p_.v[k]
+                                : Vec3(p_.v[k] - in_.cluster_velocity[cluster]);
       p_.v[k] += damped(p_.f[k], relative, alpha) * (dt_ / p_.mass[k]);
       p_.w[k] += damped(p_.t[k], p_.w[k], alpha) * (dt_ / p_.inertia[k]);
       p_.x[k] += p_.v[k] * dt_;
@@ -288,8 +291,28 @@ private:
       const SmoothJoint& sj = m_.smooth_joints[k];
       return std::tuple(sj.i, sj.j, sj.broken, true);
     });
+    for (const auto& list : broken_)
+      if (!list.empty()) in_.clusters_current = false;
     m_.time += dt_;
     ++m_.step;
+  }
+
+  // Each bond cluster's mass-weighted mean velocity, summed in particle order (so the same
+  // whatever the thread count). The frames of a jointed specimen: its blocks move as wholes.
+  void cluster_velocities() {
+    if (!in_.clusters_current) label_clusters(m_);
+    std::vector<Vec3>& momentum = in_.cluster_velocity;
+    momentum.assign(p_.size(), Vec3::Zero());
+    std::vector<double>& mass = in_.cluster_mass;
+    mass.assign(p_.size(), 0.0);
+    for (size_t k = 0; k < p_.size(); ++k) {
+      const uint32_t c = in_.cluster[k];
+      if (c == Interactions::no_cluster) continue;
+      momentum[c] += p_.mass[k] * p_.v[k];
+      mass[c] += p_.mass[k];
+    }
+    for (size_t c = 0; c < p_.size(); ++c)
+      if (mass[c] > 0.0) momentum[c] /= mass[c];
   }
 
   // A particle of a jointed specimen that has just lost its last bond (parallel bond or bonded
@@ -367,6 +390,7 @@ private:
   const double contact_inv_ratio_, bond_inv_ratio_;
   const double joint_area_factor_; // smooth-joint area / min(R1,R2)^2
   const double tan_dilation_;      // tan(psi) of the smooth joints
+  const bool frames_;              // damping in the bond clusters' frames (a jointed specimen)
   std::vector<std::vector<BrokenBond>> broken_, broken_joints_;
 };
 

@@ -259,6 +259,7 @@ void rebuild_neighbors(Model& m, bool reorder_now) {
     reorder_particles(m, 2.0 * rmax + m.skin);
   }
   p.x_ref = p.x;
+  in.clusters_current = false; // the particles may have been renumbered
   in.wall_point_at_build.clear();
   for (const Wall& w : m.walls) in.wall_point_at_build.push_back(w.point);
   build_lists(m, pair_hist, wall_hist);
@@ -311,6 +312,7 @@ bool update_neighbors(Model& m) {
 
 void invalidate_neighbors(Model& m) {
   m.interactions.built = false;
+  m.interactions.clusters_current = false;
 }
 
 } // namespace rj
