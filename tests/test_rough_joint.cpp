@@ -139,9 +139,10 @@ TEST(RoughJoint, ConstantNormalStiffnessFollowsTheTeethsGeometry) {
           << "at ds " << row.shear_displacement;
       ++n;
     }
-    if (row.shear_displacement <= 0.425 * L)
+    if (row.shear_displacement <= 0.425 * L) {
       EXPECT_NEAR(row.platen_normal_stress, expected, 0.03 * expected)
           << "at ds " << row.shear_displacement;
+    }
   }
   EXPECT_GT(n, 40);
 }
