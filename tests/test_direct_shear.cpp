@@ -226,17 +226,18 @@ TEST(DirectShear, BondedJointPeaksAboveTheUnbondedOneAndFallsToItsResidual) {
 }
 
 // The joint lets go in the middle of the shear (its stiffness is switched off, as when the
-// block loses contact past an apex): the test stops with an instability at the next row, and
-// reports no strength from what follows.
+// block loses contact): the test stops with an instability once the rows without load span
+// more than a mean radius of shear, and reports no strength from what follows.
 TEST(DirectShear, StopsWithAnInstabilityWhenTheJointLosesItsLoad) {
   Model m = load_model(test::jointed_box(planar_box()));
   make_bonds_unbreakable(m);
   DirectShear spec;
   spec.normal_stress = 2e6;
-  spec.shear_displacement = 4e-4;
+  spec.shear_displacement = 1.5e-3;
   spec.step_displacement = 2e-4 * 4e-4;
-  spec.rows = 20;
+  spec.rows = 61; // a row every 25 um
   spec.ramp_displacement = 2e-5;
+  const double radius = 0.5 * mean_diameter(m);
   ShearProgress s = start_direct_shear(m, spec);
   ShearEvents ev;
   ev.row = [&](const ShearRow&) {
@@ -248,9 +249,12 @@ TEST(DirectShear, StopsWithAnInstabilityWhenTheJointLosesItsLoad) {
   } catch (const ShearInstability& e) {
     EXPECT_NE(std::string(e.what()).find("lost its load"), std::string::npos) << e.what();
   }
-  ASSERT_EQ(s.rows_done, 11);
   EXPECT_NEAR(s.rows[9].normal_stress, spec.normal_stress, 0.02 * spec.normal_stress);
-  EXPECT_LT(s.rows.back().normal_stress, 0.05 * spec.normal_stress);
+  // Stopped at the first row more than a radius past the first unloaded row (the 11th).
+  const double first = s.rows[10].shear_displacement;
+  EXPECT_LT(s.rows[10].normal_stress, 0.05 * spec.normal_stress);
+  EXPECT_GT(s.rows.back().shear_displacement - first, radius);
+  EXPECT_LE(s.rows[s.rows.size() - 2].shear_displacement - first, radius);
   EXPECT_NE(s.phase, ShearProgress::Phase::done);
 }
 

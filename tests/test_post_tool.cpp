@@ -205,14 +205,14 @@ TEST_F(PostTool, BadInputGivesOneLineAndNoReport) {
   fs::copy(dir / "series", dir / "nan", fs::copy_options::recursive);
   {
     std::ofstream(dir / "nan" / "sn_3MPa" / "curve.csv", std::ios::app)
-        << "1,2,3,4,NaN,6,7,8,9,10,11,12\n";
+        << "1,2,3,4,NaN,6,7,8,9,10,11,12,13,14,15\n";
   }
   fs::copy(dir / "series", dir / "short", fs::copy_options::recursive);
   { std::ofstream(dir / "short" / "sn_1MPa" / "curve.csv", std::ios::app) << "1,2,3\n"; }
   const std::vector<Case> cases = {
       {(dir / "missing").string(), "missing: no such directory"},
       {(dir / "nan").string(), "curve.csv:62: normal_stress_pa is NaN (not finite)"},
-      {(dir / "short").string(), "curve.csv:62: 3 fields, expected 12"},
+      {(dir / "short").string(), "curve.csv:62: 3 fields, expected 15"},
       {(dir / "lone").string(), "the envelope needs at least 2 runs"},
       {(dir / "series").string() + " --jcs 142.5mm", "--jcs"},
       {(dir / "series").string() + " --basic-friction 95deg", "--basic-friction: must lie in"},

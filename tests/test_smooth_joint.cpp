@@ -186,6 +186,89 @@ TEST(SmoothJoint, InTheEngineTheForceFollowsTheJointNormalNotTheCentreLine) {
   EXPECT_EQ(m.particles.w[1].norm(), 0.0);
 }
 
+// A planar joint tilted 30 degrees about y through (0, 0, h), as one two-triangle surface.
+std::shared_ptr<const JointSurface> tilted_plane(double h) {
+  const double tilt = 30.0 * std::numbers::pi / 180.0;
+  const Vec3 n(std::sin(tilt), 0.0, std::cos(tilt)), c(0, 0, h);
+  const Vec3 u = Vec3::UnitY().cross(n).normalized(), v = n.cross(u);
+  TriangleMesh plane;
+  for (int a = -1; a <= 1; a += 2)
+    for (int b = -1; b <= 1; b += 2) plane.vertices.push_back(c + 0.01 * (a * u + b * v));
+  plane.triangles = {{0, 2, 3}, {0, 3, 1}};
+  return std::make_shared<const JointSurface>(plane);
+}
+
+// A grain below the joint loses its only bond: it becomes gouge, on neither side, and its
+// pair with the grain above, a smooth joint until then, is an ordinary contact along the
+// centre line with the particles' friction.
+TEST(Gouge, AGrainThatLosesItsLastBondMeetsTheOtherSideByOrdinaryContacts) {
+  Material mat = test::stiff_rock();
+  mat.smooth_joint = joint_props();
+  mat.damping = 0.0;
+  const double r = 5e-4;
+  Model m = test::two_spheres(r, r, 2 * r - 0.15 * r, mat); // 0 below, 1 above
+  m.particles.add(Vec3(0, 0, -2 * r), r, mat.density);      // 2 below, bonded to 0
+  m.particles.v[2] = Vec3(0, 0, -1.0);                      // pulling its bond apart
+  test::add_bond(m, 0, 2, 1.0, 1e12);                       // 1 Pa in tension: it breaks
+  m.joint = tilted_plane(0.925 * r);
+  m.particles.side = {-1, 1, -1};
+  m.particles.joint_distance = {m.joint->distance(m.particles.x[0]),
+                                m.joint->distance(m.particles.x[1]),
+                                m.joint->distance(m.particles.x[2])};
+  m.auto_timestep = false;
+  m.dt = 1e-9;
+  step(m); // the bond is made and stretched
+  for (int k = 0; k < 20 && m.bonds[0].intact(); ++k) step(m);
+  ASSERT_FALSE(m.bonds[0].intact());
+  EXPECT_EQ(m.particles.side[0], 0);
+  EXPECT_TRUE(m.particles.flags[0] & gouge);
+  EXPECT_EQ(m.particles.side[2], 0); // its only bond was that one: gouge too
+  const Vec3 d = m.particles.x[1] - m.particles.x[0]; // where the next step's forces act
+  step(m);
+  EXPECT_TRUE(m.smooth_joints.empty());
+  // The force on the upper grain is the linear contact's, kn times the overlap, along the
+  // centre line (the joint plane is tilted 30 degrees; the centre line is not).
+  const double overlap = 2 * r - d.norm();
+  const double kn = mat.contact.normal_stiffness_from(r, 1.0 / (2 * r));
+  const Vec3 f = m.particles.f[1];
+  EXPECT_NEAR(f.dot(d.normalized()), kn * overlap, 1e-6 * kn * overlap);
+  EXPECT_NEAR((f - f.dot(d.normalized()) * d.normalized()).norm(), 0.0, 1e-9 * f.norm());
+}
+
+// In a jointed specimen a bond cluster is damped in its own frame: a bonded pair that
+// vibrates along its bond while it drifts that way keeps its drift (its momentum) exactly and
+// loses its vibration. Damped in the absolute frame, as without a joint, both grains are
+// damped against the drift, which the bond's fluctuating force drags down.
+TEST(ClusterFrames, ABondedPairKeepsItsDriftAndLosesItsVibration) {
+  Material mat = test::stiff_rock();
+  mat.damping = 0.7;
+  const double r = 5e-4;
+  auto run = [&](bool jointed, double& drift, double& vibration) {
+    Model m;
+    m.material = mat;
+    m.reorder = false;
+    m.particles.add(Vec3::Zero(), r, mat.density);
+    m.particles.add(Vec3(2 * r, 0, 0), r, mat.density);
+    test::add_bond(m, 0, 1, 1e12, 1e12);
+    if (jointed) {
+      m.joint = tilted_plane(0.05); // far above: both grains on one side
+      m.particles.side = {-1, -1};
+      m.particles.joint_distance = {0.05, 0.05};
+    }
+    m.particles.v[0] = Vec3(0.99, 0, 0);
+    m.particles.v[1] = Vec3(1.01, 0, 0);
+    for (int k = 0; k < 3000; ++k) step(m);
+    drift = 0.5 * (m.particles.v[0] + m.particles.v[1]).x();
+    vibration = std::abs((m.particles.v[1] - m.particles.v[0]).x());
+  };
+  double drift = 0, vibration = 0, drift_abs = 0, vibration_abs = 0;
+  run(true, drift, vibration);
+  run(false, drift_abs, vibration_abs);
+  EXPECT_NEAR(drift, 1.0, 1e-12);
+  EXPECT_LT(vibration, 1e-3 * 0.02);
+  EXPECT_LT(drift_abs, 0.99);
+}
+
 // A bonded cubic lattice with a saw-tooth joint across it.
 Model jointed_lattice(int nx, int ny, int nz, double r) {
   Material mat = test::stiff_rock();

@@ -86,6 +86,10 @@ struct Model {
   // grain on its own. Damping absolute velocities would drag a block that moves as a whole,
   // as the forces on its particles fluctuate.
 
+  // Forces of gouge grains on the particles above the joint in the last step (N; derived,
+  // not saved): with the smooth joints' forces, the load across the joint.
+  Vec3 gouge_load_on_upper = Vec3::Zero();
+
   double time = 0.0; // s
   int64_t step = 0;
   double dt = 0.0; // s; set by the solver when auto_timestep

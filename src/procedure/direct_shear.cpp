@@ -170,10 +170,10 @@ ShearRow read_stresses(const Model& m, const ShearProgress& s) {
     r.normal_displacement = top.point.z() - s.platen_start_z;
   }
   const double area = contact_area(s, r.shear_displacement);
-  // The stresses the joint carries: every interaction between the blocks is a smooth joint,
-  // so their forces on the upper block are the whole load across the joint, without the
-  // inertia of the blocks the walls also feel while they speed up.
-  Vec3 across = Vec3::Zero();
+  // The stresses the joint carries: every interaction between the blocks is a smooth joint or
+  // goes through gouge, so those forces on the upper block are the whole load across the
+  // joint, without the inertia of the blocks the walls also feel while they speed up.
+  Vec3 across = m.gouge_load_on_upper;
   const Particles& p = m.particles;
   for (const SmoothJoint& j : m.smooth_joints) {
     if (j.state == JointState::open) continue;
@@ -300,11 +300,16 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
         s.rows.push_back(now);
         ++s.rows_done;
         if (events.row) events.row(now);
-        if (s.phase_steps > s.ramp_steps && now.normal_stress < 0.05 * top.servo.target_stress) {
+        const bool unloaded = now.normal_stress < 0.05 * top.servo.target_stress;
+        if (!unloaded || s.phase_steps <= s.ramp_steps) {
+          s.unloaded_from = -1.0;
+        } else if (s.unloaded_from < 0.0) {
+          s.unloaded_from = now.shear_displacement;
+        } else if (now.shear_displacement - s.unloaded_from > mean_radius(m.particles)) {
           std::ostringstream msg;
-          msg << "the joint lost its load at " << now.shear_displacement * 1e3
-              << " mm of shear (sigma_n " << now.normal_stress / 1e6 << " MPa against "
-              << top.servo.target_stress / 1e6
+          msg << "the joint lost its load from " << s.unloaded_from * 1e3 << " to "
+              << now.shear_displacement * 1e3 << " mm of shear (sigma_n " << now.normal_stress / 1e6
+              << " MPa against " << top.servo.target_stress / 1e6
               << " MPa): the upper block fell or jumped, an instability, so the test stopped";
           throw ShearInstability(msg.str());
         }

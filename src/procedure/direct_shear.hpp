@@ -70,6 +70,8 @@ struct ShearProgress {
   // last row: a row holds their means, as a logger that averages between samples, so the
   // block's small vibration does not show as noise on the curve.
   std::array<double, 6> row_sums{};
+  double unloaded_from = -1.0; // m: the shear at the first row of the current stretch of rows
+                               // without load across the joint; -1 while it carries load
   int64_t row_steps = 0;
   std::vector<ShearRow> rows;
 };
@@ -97,8 +99,11 @@ struct ShearInstability : std::runtime_error {
 
 // Runs the test from where the progress stands to its end (or until after_step says stop).
 // Throws std::runtime_error when consolidation does not reach the normal stress, and
-// ShearInstability (after the row that shows it) when a curve row's normal stress across the
-// joint falls below a twentieth of the platen's target once the upper half is up to speed.
+// ShearInstability (after the row that shows it) when the normal stress across the joint stays
+// below a twentieth of the platen's target, once the upper half is up to speed, in the rows
+// of more than a mean particle radius of shear (a block in the air that long is no longer
+// sheared quasi-statically; a shorter hop, as past a saw-tooth's apex at a high velocity, is
+// not an instability).
 void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
                       const ShearEvents& events = {});
 

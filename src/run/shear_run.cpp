@@ -129,6 +129,7 @@ json progress_json(const ShearProgress& s) {
           {"window_joint_stress_pa", s.window_joint_stress},
           {"row_sums", s.row_sums},
           {"row_steps", s.row_steps},
+          {"unloaded_from_m", s.unloaded_from},
           {"velocity_m_per_s", s.velocity},
           {"ramp_steps", s.ramp_steps},
           {"shear_start_time_s", s.shear_start_time},
@@ -152,6 +153,7 @@ ShearProgress progress_from(const json& j, const fs::path& file) {
     s.window_joint_stress = j.at("window_joint_stress_pa").get<double>();
     s.row_sums = j.at("row_sums").get<std::array<double, 6>>();
     s.row_steps = j.at("row_steps").get<int64_t>();
+    s.unloaded_from = j.at("unloaded_from_m").get<double>();
     s.velocity = j.at("velocity_m_per_s").get<double>();
     s.ramp_steps = j.at("ramp_steps").get<int64_t>();
     s.shear_start_time = j.at("shear_start_time_s").get<double>();

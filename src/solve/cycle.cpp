@@ -65,7 +65,9 @@ public:
         joint_area_factor_(std::numbers::pi * m.material.bond.radius_multiplier *
                            m.material.bond.radius_multiplier),
         tan_dilation_(std::tan(m.material.smooth_joint.dilation_angle)),
-        frames_(m.joint != nullptr), broken_(static_cast<size_t>(omp_get_max_threads())),
+        frames_(m.joint != nullptr),
+        block_gouge_load_(std::max<size_t>(m.interactions.block_begin.size(), 1) - 1, Vec3::Zero()),
+        broken_(static_cast<size_t>(omp_get_max_threads())),
         broken_joints_(static_cast<size_t>(omp_get_max_threads())) {}
 
   // Returns whether a particle became gouge (its pairs must be listed anew).
@@ -86,14 +88,16 @@ public:
         for (size_t b = parity; b < blocks; b += 2) {
           if (parity == 0)
             clear_loads(in_.block_begin[b], in_.block_begin[std::min(b + 2, blocks)]);
+          Vec3 load = Vec3::Zero();
           for (uint32_t q = in_.block_pairs[b]; q < in_.block_pairs[b + 1]; ++q)
-            pair_update(q, tid);
+            pair_update(q, tid, load);
+          block_gouge_load_[b] = load;
         }
       }
       if (has_leftovers) {
 #pragma omp single
         for (size_t q = in_.block_pairs.back(); q < in_.pairs.size(); ++q)
-          pair_update(static_cast<uint32_t>(q), tid);
+          pair_update(static_cast<uint32_t>(q), tid, leftover_gouge_load_);
       }
       // Chunks of a fixed size, handed out dynamically: a thread the system preempts holds
       // up no more than one chunk.
@@ -123,7 +127,9 @@ private:
     }
   }
 
-  void pair_update(uint32_t q, int tid) {
+  // gouge_load gathers the forces of gouge grains on particles above the joint: with the
+  // smooth joints' they are the load across the joint.
+  void pair_update(uint32_t q, int tid, Vec3& gouge_load) {
     const Pair& pair = in_.pairs[q];
     const uint32_t i = pair.i, j = pair.j;
     if (pair.joint >= 0) {
@@ -154,6 +160,12 @@ private:
       if (!bond->intact())
         broken_[tid].push_back(
             {static_cast<uint32_t>(pair.bond), k.point_from_i(p_.x[i]), k.normal});
+    }
+    if (!bond && ((p_.flags[i] | p_.flags[j]) & gouge)) {
+      if (p_.side[i] > 0)
+        gouge_load -= force;
+      else if (p_.side[j] > 0)
+        gouge_load += force;
     }
     p_.f[j] += force;
     p_.f[i] -= force;
@@ -262,6 +274,9 @@ private:
   }
 
   void finish() {
+    // Summed in block order: the same whatever the thread count.
+    m_.gouge_load_on_upper = leftover_gouge_load_;
+    for (const Vec3& l : block_gouge_load_) m_.gouge_load_on_upper += l;
     for (Wall& w : m_.walls) {
       w.force.setZero();
       w.contact_stiffness = 0.0;
@@ -388,9 +403,11 @@ private:
   const Material& mat_;
   const double dt_;
   const double contact_inv_ratio_, bond_inv_ratio_;
-  const double joint_area_factor_; // smooth-joint area / min(R1,R2)^2
-  const double tan_dilation_;      // tan(psi) of the smooth joints
-  const bool frames_;              // damping in the bond clusters' frames (a jointed specimen)
+  const double joint_area_factor_;     // smooth-joint area / min(R1,R2)^2
+  const double tan_dilation_;          // tan(psi) of the smooth joints
+  const bool frames_;                  // damping in the bond clusters' frames (a jointed specimen)
+  std::vector<Vec3> block_gouge_load_; // by block of particles
+  Vec3 leftover_gouge_load_ = Vec3::Zero();
   std::vector<std::vector<BrokenBond>> broken_, broken_joints_;
 };
 
