@@ -148,9 +148,9 @@ TEST(RoughJoint, ConstantNormalStiffnessFollowsTheTeethsGeometry) {
 }
 
 // A planar joint with a dilation angle: the block rises at tan(psi), through the contacts that
-// are made and lost as it slides four diameters. (Measured: within 5% to 4.7 diameters, where
-// the opening, 0.8 mm, parts the spheres across the joint; see docs/joint.md.)
-TEST(RoughJoint, PlanarJointWithADilationAngleRisesAtTanPsiOverFourDiameters) {
+// are made and lost as it slides ten diameters, to an opening (1.9 mm) far wider than the
+// spheres across it could bridge by touching.
+TEST(RoughJoint, PlanarJointWithADilationAngleRisesAtTanPsiOverTenDiameters) {
   Model m = unbreakable({"planar-24x6x6", Vec3(0.024, 0.006, 0.006), 4e-4,
                          test::planar_surface(0.030, 0.010), false});
   const double psi = 10.0 * deg;
@@ -158,7 +158,7 @@ TEST(RoughJoint, PlanarJointWithADilationAngleRisesAtTanPsiOverFourDiameters) {
   const double d = test::mean_diameter(m);
   DirectShear spec;
   spec.normal_stress = 2e6;
-  spec.shear_displacement = 4.0 * d;
+  spec.shear_displacement = 10.0 * d;
   spec.step_displacement = 2e-4 * 4e-4;
   spec.rows = 100;
   const Result r = shear(std::move(m), spec);
@@ -170,7 +170,7 @@ TEST(RoughJoint, PlanarJointWithADilationAngleRisesAtTanPsiOverFourDiameters) {
         << "at ds " << row.shear_displacement;
     ++n;
   }
-  EXPECT_GT(n, 70);
+  EXPECT_GT(n, 85);
 }
 
 // A self-affine surface made at 1 mm, particles of rmin 0.3 mm (a mean diameter of 0.8 mm,

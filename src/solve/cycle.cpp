@@ -188,25 +188,29 @@ private:
     SmoothJoint& sj = m_.smooth_joints[pair.joint];
     const uint32_t i = pair.i, j = pair.j;
     const Vec3 d = p_.x[j] - p_.x[i];
+    const bool i_lower = p_.side[i] < p_.side[j];
+    const uint32_t lo = i_lower ? i : j, up = i_lower ? j : i;
+    const Vec3 u_lo = p_.x[lo] - p_.x0[lo], u_up = p_.x[up] - p_.x0[up];
+    const Vec3 slid = u_up - u_lo;
     const double rmin = std::min(p_.r[i], p_.r[j]);
     double area = joint_area_factor_ * rmin * rmin;
     if (!sj.bonded) {
-      const double reach = p_.r[i] + p_.r[j];
+      // An unbonded joint acts while its spheres touch, or, with a dilation angle, while they
+      // are no farther apart than the opening that the roughness below the particle scale
+      // holds between the walls (at most tan(psi) times the walls' slide).
+      const double reach = p_.r[i] + p_.r[j] + tan_dilation_ * slid.norm();
       const double d2 = d.squaredNorm();
       if (d2 >= reach * reach) {
         sj.separate();
         return;
       }
-      // The area grows from zero over the first tenth of min(R) of the spheres' overlap: a
-      // joint at the edge of touching would otherwise switch on and off from step to step.
+      // The area grows from zero over the first tenth of min(R) inside that reach: a joint at
+      // its edge would otherwise switch on and off from step to step.
       area *= std::min(1.0, (reach - std::sqrt(d2)) / (SmoothJoint::area_ramp * rmin));
     }
     // The contact point divides the centre line as the surface did at insertion.
     const double di = p_.joint_distance[i], dj = p_.joint_distance[j];
     const Vec3 c = p_.x[i] + (di + dj > 0.0 ? di / (di + dj) : 0.5) * d;
-    const bool i_lower = p_.side[i] < p_.side[j];
-    const uint32_t lo = i_lower ? i : j, up = i_lower ? j : i;
-    const Vec3 u_lo = p_.x[lo] - p_.x0[lo], u_up = p_.x[up] - p_.x0[up];
     const JointSurface::Point wall_lo = m_.joint->at(c - u_lo), wall_up = m_.joint->at(c - u_up);
     if (!std::isfinite(wall_lo.z) || !std::isfinite(wall_up.z)) { // over a hole: no walls
       sj.separate();
@@ -216,7 +220,6 @@ private:
     const double overlap = ((wall_lo.z + u_lo.z()) - (wall_up.z + u_up.z())) * up_normal.z();
     sj.turn_to(i_lower ? up_normal : Vec3(-up_normal));
     // Sub-particle roughness: the joint opens by tan(psi) times the walls' slide.
-    const Vec3 slid = u_up - u_lo;
     sj.dilation = tan_dilation_ * (slid - slid.dot(up_normal) * up_normal).norm();
     const Vec3 dv = (p_.v[j] - p_.v[i]) * dt_;
     const Vec3 shear = dv - dv.dot(sj.normal) * sj.normal;

@@ -1,6 +1,7 @@
 #include "solve/neighbors.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -66,6 +67,36 @@ bool across_joint(const Particles& p, uint32_t i, uint32_t j) {
   return p.side[i] != 0 && p.side[j] != 0 && p.side[i] != p.side[j];
 }
 
+// With a dilation angle, unbonded smooth joints act while their spheres are no farther apart
+// than tan(psi) times their walls' slide (solve/cycle.cpp): the pairs across the joint are
+// listed that far too, among the particles that carry the joint's walls (their spheres within
+// a radius of the surface at insertion).
+void add_dilated_joint_pairs(const Model& m, std::vector<IndexPair>& near) {
+  const double tan_psi = std::tan(m.material.smooth_joint.dilation_angle);
+  if (!m.joint || !(tan_psi > 0.0)) return;
+  const Particles& p = m.particles;
+  std::vector<uint32_t> wall;
+  double moved = 0.0; // a pair's slide is at most the sum of its particles' displacements
+  for (uint32_t k = 0; k < p.size(); ++k) {
+    if (p.side[k] == 0 || p.joint_distance[k] > 2.0 * p.r[k]) continue;
+    wall.push_back(k);
+    moved = std::max(moved, (p.x_ref[k] - p.x0[k]).norm());
+  }
+  const double extra = 2.0 * moved * tan_psi;
+  if (wall.empty() || !(extra > 0.0)) return;
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  for (uint32_t k : wall) x.push_back(p.x_ref[k]), r.push_back(p.r[k]);
+  const size_t before = near.size();
+  for (const auto& [a, b] : neighbor_pairs(x, r, m.skin + extra)) {
+    const uint32_t i = wall[a], j = wall[b];
+    if (p.side[i] != p.side[j]) near.emplace_back(std::min(i, j), std::max(i, j));
+  }
+  if (near.size() == before) return;
+  std::sort(near.begin(), near.end());
+  near.erase(std::unique(near.begin(), near.end()), near.end());
+}
+
 // Every pair across the joint becomes a smooth joint: the one it already was (found by the
 // particles' ids), or a new one with the surface's normal there, its forces starting from
 // zero. Unbonded joints that are no longer neighbours are forgotten; the list stays in the
@@ -129,6 +160,7 @@ void build_lists(Model& m, const std::vector<ContactHistory>& pair_hist,
   // a bond is always computed, and broken bonds keep the pair set a function of the bond
   // list alone).
   std::vector<IndexPair> near = neighbor_pairs(p.x_ref, p.r, skin);
+  add_dilated_joint_pairs(m, near);
   struct Link {
     IndexPair ends;
     int32_t bond, joint;
