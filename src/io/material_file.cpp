@@ -1,6 +1,8 @@
 #include "io/material_file.hpp"
 
+#include <algorithm>
 #include <boost/program_options.hpp>
+#include <cctype>
 #include <cmath>
 #include <functional>
 #include <iomanip>
@@ -86,6 +88,137 @@ std::vector<Key> keys() {
   };
 }
 
+// The [calibration] section: every key required once the section is there, except the
+// tensile ones, which come all together with a tensile target.
+struct CalibrationKey {
+  const char* name; // section.key
+  Dimension dim;
+  const char* help;
+  std::function<double&(CalibrationRecord&)> field;                // required
+  std::function<std::optional<double>&(CalibrationRecord&)> maybe; // tensile: optional
+};
+
+std::vector<CalibrationKey> calibration_keys() {
+  using C = CalibrationRecord;
+  using O = std::optional<double>;
+  return {
+      {"calibration.rmin",
+       Dimension::length,
+       "m: smallest particle radius of the specimens",
+       [](C& c) -> double& { return c.rmin; },
+       {}},
+      {"calibration.ratio",
+       Dimension::dimensionless,
+       "largest / smallest particle radius",
+       [](C& c) -> double& { return c.ratio; },
+       {}},
+      {"calibration.diameter",
+       Dimension::length,
+       "m: nominal diameter of the UCS cylinders",
+       [](C& c) -> double& { return c.diameter; },
+       {}},
+      {"calibration.height",
+       Dimension::length,
+       "m: nominal height of the UCS cylinders",
+       [](C& c) -> double& { return c.height; },
+       {}},
+      {"calibration.strain_per_step",
+       Dimension::dimensionless,
+       "axial strain per time step of the UCS tests",
+       [](C& c) -> double& { return c.strain_per_step; },
+       {}},
+      {"calibration.target_ucs",
+       Dimension::stress,
+       "Pa: lab UCS aimed at",
+       [](C& c) -> double& { return c.target_ucs; },
+       {}},
+      {"calibration.target_young",
+       Dimension::stress,
+       "Pa: lab Young's modulus aimed at",
+       [](C& c) -> double& { return c.target_young; },
+       {}},
+      {"calibration.target_poisson",
+       Dimension::dimensionless,
+       "lab Poisson's ratio aimed at",
+       [](C& c) -> double& { return c.target_poisson; },
+       {}},
+      {"calibration.target_tensile",
+       Dimension::stress,
+       "Pa: lab Brazilian tensile strength aimed at",
+       {},
+       [](C& c) -> O& { return c.target_tensile; }},
+      {"calibration.ucs_mean",
+       Dimension::stress,
+       "Pa: UCS reached, mean over the seeds",
+       [](C& c) -> double& { return c.ucs_mean; },
+       {}},
+      {"calibration.ucs_sd",
+       Dimension::stress,
+       "Pa: sample standard deviation of the seeds' UCS",
+       [](C& c) -> double& { return c.ucs_sd; },
+       {}},
+      {"calibration.young_mean",
+       Dimension::stress,
+       "Pa: Young's modulus (secant at 50% of the peak) reached, mean over the seeds",
+       [](C& c) -> double& { return c.young_mean; },
+       {}},
+      {"calibration.young_sd",
+       Dimension::stress,
+       "Pa: its sample standard deviation",
+       [](C& c) -> double& { return c.young_sd; },
+       {}},
+      {"calibration.poisson_mean",
+       Dimension::dimensionless,
+       "Poisson's ratio reached, mean over the seeds",
+       [](C& c) -> double& { return c.poisson_mean; },
+       {}},
+      {"calibration.poisson_sd",
+       Dimension::dimensionless,
+       "its sample standard deviation",
+       [](C& c) -> double& { return c.poisson_sd; },
+       {}},
+      {"calibration.tensile_mean",
+       Dimension::stress,
+       "Pa: Brazilian tensile strength reached, mean over the seeds",
+       {},
+       [](C& c) -> O& { return c.tensile_mean; }},
+      {"calibration.tensile_sd",
+       Dimension::stress,
+       "Pa: its sample standard deviation",
+       {},
+       [](C& c) -> O& { return c.tensile_sd; }},
+      {"calibration.disc_diameter",
+       Dimension::length,
+       "m: nominal diameter of the Brazilian discs",
+       {},
+       [](C& c) -> O& { return c.disc_diameter; }},
+      {"calibration.disc_thickness",
+       Dimension::length,
+       "m: nominal thickness of the Brazilian discs",
+       {},
+       [](C& c) -> O& { return c.disc_thickness; }},
+  };
+}
+
+std::vector<uint64_t> parse_seeds(const std::string& text) {
+  std::vector<uint64_t> seeds;
+  size_t start = 0;
+  while (start <= text.size()) {
+    size_t comma = text.find(',', start);
+    if (comma == std::string::npos) comma = text.size();
+    std::string item = text.substr(start, comma - start);
+    item.erase(
+        std::remove_if(item.begin(), item.end(), [](unsigned char c) { return std::isspace(c); }),
+        item.end());
+    if (item.empty() ||
+        !std::all_of(item.begin(), item.end(), [](unsigned char c) { return std::isdigit(c); }))
+      throw std::invalid_argument("'" + text + "' is not a comma-separated list of seeds");
+    seeds.push_back(std::stoull(item));
+    start = comma + 1;
+  }
+  return seeds;
+}
+
 std::string key_of(const po::error& e) {
   // program_options puts the option name in its messages as '--name' or 'name'.
   const std::string what = e.what();
@@ -103,12 +236,74 @@ void require_non_negative(const std::string& what, const char* key, double v) {
   if (!(v >= 0.0)) throw std::runtime_error(what + ": " + key + " must not be negative");
 }
 
+CalibrationRecord parse_calibration(const po::variables_map& vm,
+                                    const std::vector<CalibrationKey>& keys,
+                                    const std::string& what) {
+  CalibrationRecord c;
+  auto value = [&](const char* key, bool required) -> const std::string* {
+    if (!vm.count(key)) {
+      if (required) throw std::runtime_error(what + ": missing key '" + key + "'");
+      return nullptr;
+    }
+    return &vm[key].as<std::string>();
+  };
+  for (const CalibrationKey& k : keys) {
+    const std::string* text = value(k.name, static_cast<bool>(k.field));
+    if (!text) continue;
+    try {
+      const double v = parse_quantity(*text, k.dim);
+      if (k.field)
+        k.field(c) = v;
+      else
+        k.maybe(c) = v;
+    } catch (const std::exception& e) {
+      throw std::runtime_error(what + ": key '" + k.name + "': " + e.what());
+    }
+  }
+  try {
+    c.seeds = parse_seeds(*value("calibration.seeds", true));
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(what + ": key 'calibration.seeds': " + e.what());
+  }
+  const std::string iterations = *value("calibration.iterations", true);
+  if (iterations.empty() || iterations.size() > 6 ||
+      !std::all_of(iterations.begin(), iterations.end(),
+                   [](unsigned char ch) { return std::isdigit(ch); }))
+    throw std::runtime_error(what + ": key 'calibration.iterations': '" + iterations +
+                             "' is not a whole number");
+  c.iterations = std::stoi(iterations);
+  const std::string converged = *value("calibration.converged", true);
+  if (converged != "true" && converged != "false")
+    throw std::runtime_error(what + ": key 'calibration.converged' must be true or false");
+  c.converged = converged == "true";
+  // The tensile keys come together, with the tensile target.
+  const bool tensile = c.target_tensile.has_value();
+  for (const CalibrationKey& k : keys)
+    if (k.maybe && k.maybe(c).has_value() != tensile)
+      throw std::runtime_error(
+          what + ": key '" + k.name + "' " +
+          (tensile ? "is missing: a tensile target needs calibration.tensile_mean, tensile_sd, "
+                     "disc_diameter and disc_thickness"
+                   : "needs calibration.target_tensile"));
+  require_positive(what, "calibration.rmin", c.rmin);
+  if (!(c.ratio >= 1.0)) throw std::runtime_error(what + ": calibration.ratio must be at least 1");
+  require_positive(what, "calibration.diameter", c.diameter);
+  require_positive(what, "calibration.height", c.height);
+  require_positive(what, "calibration.strain_per_step", c.strain_per_step);
+  if (c.seeds.empty()) throw std::runtime_error(what + ": calibration.seeds is empty");
+  return c;
+}
+
 } // namespace
 
 MaterialFile parse_material_text(const std::string& text, const std::string& what) {
   const std::vector<Key> all = keys();
+  const std::vector<CalibrationKey> cal = calibration_keys();
   po::options_description desc;
   for (const Key& k : all) desc.add_options()(k.name, po::value<std::string>());
+  for (const CalibrationKey& k : cal) desc.add_options()(k.name, po::value<std::string>());
+  for (const char* k : {"calibration.seeds", "calibration.iterations", "calibration.converged"})
+    desc.add_options()(k, po::value<std::string>());
   po::variables_map vm;
   std::istringstream in(text);
   try {
@@ -154,6 +349,11 @@ MaterialFile parse_material_text(const std::string& text, const std::string& wha
     missing = "bond.friction_angle";
   if (missing) throw std::runtime_error(what + ": missing key '" + missing + "'");
   m.material.bond.coulomb = coulomb;
+
+  bool any_calibration = false;
+  for (const auto& opt : vm)
+    if (opt.first.rfind("calibration.", 0) == 0) any_calibration = true;
+  if (any_calibration) m.calibration = parse_calibration(vm, cal, what);
 
   const Material& t = m.material;
   require_positive(what, "particle.density", t.density);
@@ -216,7 +416,44 @@ std::string material_file_text(const MaterialFile& m, const std::string& heading
     out << "# " << k.help << "\n"
         << name.substr(dot + 1) << " = " << v << (angle ? "deg" : "") << "\n";
   }
+  if (m.calibration) {
+    CalibrationRecord c = *m.calibration;
+    out << "\n[calibration]\n"
+        << "# Where this material was calibrated (rj-calibrate): it holds for specimens of this\n"
+        << "# resolution; values in SI units.\n";
+    auto key = [&](const char* name, const char* help) {
+      return std::string("# ") + help + "\n" + (std::string(name).substr(12)) + " = ";
+    };
+    for (const CalibrationKey& k : calibration_keys()) {
+      if (k.field) {
+        out << key(k.name, k.help) << k.field(c) << "\n";
+      } else if (k.maybe(c)) {
+        out << key(k.name, k.help) << *k.maybe(c) << "\n";
+      }
+      if (std::string(k.name) == "calibration.height") {
+        out << "# seeds of the specimens the targets were matched on (on their mean)\nseeds = ";
+        for (size_t i = 0; i < c.seeds.size(); ++i) out << (i ? "," : "") << c.seeds[i];
+        out << "\n";
+      }
+    }
+    out << "# iterations run, and whether every target was met within the tolerance\n"
+        << "iterations = " << c.iterations << "\nconverged = " << (c.converged ? "true" : "false")
+        << "\n";
+  }
   return out.str();
+}
+
+std::string resolution_warning(const MaterialFile& m, double rmin, double ratio, double tolerance) {
+  if (!m.calibration) return {};
+  const CalibrationRecord& c = *m.calibration;
+  const double dr = std::abs(rmin - c.rmin) / c.rmin, dq = std::abs(ratio - c.ratio) / c.ratio;
+  if (dr <= tolerance && dq <= tolerance) return {};
+  std::ostringstream msg;
+  msg << "warning: the material was calibrated at rmin " << c.rmin * 1e3 << " mm, ratio " << c.ratio
+      << "; this specimen has rmin " << rmin * 1e3 << " mm, ratio " << ratio
+      << ": its strength and stiffness will differ from the calibration's (docs/calibration.md, "
+         "Resolution)";
+  return msg.str();
 }
 
 void write_material_file(const std::filesystem::path& path, const MaterialFile& m,
