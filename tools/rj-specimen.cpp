@@ -12,6 +12,7 @@
 #include "io/model_state.hpp"
 #include "joint/insert_joint.hpp"
 #include "procedure/specimen.hpp"
+#include "procedure/specimen_file.hpp"
 #include "surface/import.hpp"
 
 namespace {
@@ -72,18 +73,17 @@ int main(int argc, char** argv) {
     rj::cli::require_output_dir(vm, "output");
     rj::cli::require_output_dir(vm, "summary");
     const rj::MaterialFile mat = rj::read_material_file(vm["material"].as<std::string>());
-    rj::SpecimenSpec spec;
-    spec.shape = rj::parse_shape(vm["shape"].as<std::string>());
-    spec.size = shape_size(
-        spec.shape, rj::parse_quantity_list(vm["size"].as<std::string>(), rj::Dimension::length));
-    spec.rmin = rj::cli::quantity(vm, "rmin", rj::Dimension::length);
-    spec.ratio = vm["ratio"].as<double>();
-    spec.seed = vm["seed"].as<unsigned long>();
-    spec.porosity = vm.count("porosity") ? vm["porosity"].as<double>() : mat.porosity;
-    spec.isotropic_stress = vm.count("isotropic-stress")
-                                ? rj::cli::quantity(vm, "isotropic-stress", rj::Dimension::stress)
-                                : mat.isotropic_stress;
-    spec.bond_gap = mat.bond_gap_ratio;
+    const rj::SpecimenShape shape = rj::parse_shape(vm["shape"].as<std::string>());
+    // The same genesis settings as rj-calibrate's specimens of this material.
+    rj::SpecimenSpec spec = rj::specimen_spec_for(
+        mat, shape,
+        shape_size(shape,
+                   rj::parse_quantity_list(vm["size"].as<std::string>(), rj::Dimension::length)),
+        rj::cli::quantity(vm, "rmin", rj::Dimension::length), vm["ratio"].as<double>(),
+        vm["seed"].as<unsigned long>());
+    if (vm.count("porosity")) spec.porosity = vm["porosity"].as<double>();
+    if (vm.count("isotropic-stress"))
+      spec.isotropic_stress = rj::cli::quantity(vm, "isotropic-stress", rj::Dimension::stress);
     if (!(spec.ratio >= 1.0)) throw std::invalid_argument("--ratio must be at least 1");
     if (!(spec.porosity > 0.2 && spec.porosity < 0.6))
       throw std::invalid_argument("--porosity must lie between 0.2 and 0.6");
@@ -93,6 +93,9 @@ int main(int argc, char** argv) {
     if (threads < 0) throw std::invalid_argument("--threads must not be negative");
     if (threads > 0) omp_set_num_threads(threads);
     const bool quiet = vm.count("quiet") > 0;
+    // A warning even with --quiet: the material will not behave as its calibration says.
+    if (const std::string w = rj::resolution_warning(mat, spec.rmin, spec.ratio); !w.empty())
+      rj::cli::info("rj-specimen", w);
     // The surface is read first: a bad file fails before the genesis, not after.
     rj::TriangleMesh surface;
     rj::JointInsertion insertion;
@@ -146,7 +149,7 @@ int main(int argc, char** argv) {
         spec.porosity, r.coordination, r.contact_coordination, r.bonds, r.floaters_removed,
         r.locked_in_stress_pa, spec.isotropic_stress, r.max_bond_gap, spec.bond_gap * spec.rmin,
         static_cast<long>(r.steps), r.genesis_s, joint_json);
-    rj::save_model(vm["output"].as<std::string>(), m);
+    rj::save_specimen(vm["output"].as<std::string>(), m, spec);
     if (vm.count("summary"))
       rj::write_file_atomic(vm["summary"].as<std::string>(), json);
     else

@@ -142,12 +142,17 @@ CurvePoint at_stress(const std::vector<CurvePoint>& curve, size_t peak, double s
 
 } // namespace
 
-UcsResult run_ucs(Model m, const CompressionTestSpec& spec, const Progress& progress) {
+UcsResult run_ucs(Model m, const CompressionTestSpec& spec, const Progress& progress,
+                  double nominal_diameter) {
   Particles& p = m.particles;
   if (p.size() < 10) throw std::invalid_argument("UCS: the specimen has fewer than 10 particles");
+  if (!(nominal_diameter >= 0.0 && std::isfinite(nominal_diameter)))
+    throw std::invalid_argument("UCS: the nominal diameter must not be negative");
   const Extent e = extent(p);
   UcsResult out;
-  out.diameter = 0.5 * ((e.hi.x() - e.lo.x()) + (e.hi.y() - e.lo.y()));
+  out.extent_diameter = 0.5 * ((e.hi.x() - e.lo.x()) + (e.hi.y() - e.lo.y()));
+  out.nominal = nominal_diameter > 0.0;
+  out.diameter = out.nominal ? nominal_diameter : out.extent_diameter;
   out.height = e.hi.z() - e.lo.z();
   const Vec3 axis_point = 0.5 * (e.lo + e.hi);
   const double area = 0.25 * std::numbers::pi * out.diameter * out.diameter;
@@ -161,7 +166,7 @@ UcsResult run_ucs(Model m, const CompressionTestSpec& spec, const Progress& prog
   for (size_t k = 0; k < p.size(); ++k) {
     const Vec3 d = p.x[k] - axis_point;
     const double rho = std::hypot(d.x(), d.y());
-    if (rho > 0.5 * out.diameter - 2.5 * rmax && std::abs(d.z()) < 0.25 * out.height) {
+    if (rho > 0.5 * out.extent_diameter - 2.5 * rmax && std::abs(d.z()) < 0.25 * out.height) {
       mantle_ids.push_back(p.id[k]);
       rho0.push_back(rho);
     }
@@ -203,16 +208,25 @@ UcsResult run_ucs(Model m, const CompressionTestSpec& spec, const Progress& prog
   return out;
 }
 
-BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Progress& progress) {
+BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Progress& progress,
+                              double nominal_diameter, double nominal_thickness) {
   Particles& p = m.particles;
   if (p.size() < 10)
     throw std::invalid_argument("Brazilian test: the disc has fewer than 10 particles");
   if (!(spec.seating_stress > 0.0))
     throw std::invalid_argument("Brazilian test: the seating stress must be positive");
+  if (!(nominal_diameter >= 0.0 && nominal_thickness >= 0.0) ||
+      (nominal_diameter > 0.0) != (nominal_thickness > 0.0))
+    throw std::invalid_argument(
+        "Brazilian test: give both nominal dimensions (positive) or neither");
   const Extent e = extent(p);
   BrazilianResult out;
-  out.diameter = 0.5 * ((e.hi.x() - e.lo.x()) + (e.hi.z() - e.lo.z()));
-  out.thickness = e.hi.y() - e.lo.y();
+  out.nominal = nominal_diameter > 0.0;
+  // The jaws, their zones and the disc's centre are placed by the particles' extents; the
+  // stresses use the nominal dimensions when given.
+  const double span = 0.5 * ((e.hi.x() - e.lo.x()) + (e.hi.z() - e.lo.z()));
+  out.diameter = out.nominal ? nominal_diameter : span;
+  out.thickness = out.nominal ? nominal_thickness : e.hi.y() - e.lo.y();
   const double area = out.diameter * out.thickness;
   out.centre = 0.5 * (e.lo + e.hi);
   if (!(spec.jaw_zone_depth >= 0.0 && spec.jaw_zone_depth < 0.4))
@@ -228,7 +242,7 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
   if (spec.jaw_radius_ratio > 0.0) {
     // Jaws on the disc's extremes along z, curved about its axis (y); their edges reach 0.8 of
     // the disc's radius sideways, so they never close on its flanks.
-    const double radius = spec.jaw_radius_ratio * 0.5 * out.diameter;
+    const double radius = spec.jaw_radius_ratio * 0.5 * span;
     const double half_angle = std::asin(0.8 / spec.jaw_radius_ratio);
     for (Wall& w : m.walls) {
       const Vec3 apex(out.centre.x(), out.centre.y(), w.point.z());
@@ -249,7 +263,7 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
   // between them; the jaws of a Brazilian test hold it.
   for (Wall& w : m.walls) w.friction = 0.5, w.stiffness_factor = spec.jaw_stiffness_factor;
   if (spec.jaw_zone_depth > 0.0) {
-    const double reach = 0.5 * out.diameter - spec.jaw_zone_depth * out.diameter;
+    const double reach = 0.5 * span - spec.jaw_zone_depth * span;
     for (ParallelBond& b : m.bonds) {
       const double z = 0.5 * (p.x[b.i].z() + p.x[b.j].z()) - out.centre.z();
       if (std::abs(z) > reach)
@@ -311,7 +325,7 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
   auto split = [&] {
     for (; counted < m.cracks.size(); ++counted) {
       const Vec3 d = m.cracks[counted].position - out.centre;
-      if (std::abs(d.x()) < out.diameter / 6.0 && std::abs(d.z()) < out.diameter / 6.0) ++central;
+      if (std::abs(d.x()) < span / 6.0 && std::abs(d.z()) < span / 6.0) ++central;
     }
     return central >= 3;
   };

@@ -57,7 +57,9 @@ struct UcsResult {
   size_t tensile_cracks_at_peak = 0, shear_cracks_at_peak = 0;
   std::vector<CurvePoint> curve;
   int64_t steps = 0;
-  double diameter = 0.0, height = 0.0; // m, of the specimen
+  double diameter = 0.0, height = 0.0; // m: the diameter the stresses use, the platen gap
+  double extent_diameter = 0.0;        // m: across the particles' outer extents
+  bool nominal = false;                // whether diameter is the nominal one
 };
 
 struct BrazilianResult {
@@ -74,17 +76,25 @@ struct BrazilianResult {
   bool split = false;
   int64_t steps = 0;
   int64_t held_steps = 0;                 // of them, with the jaws stopped while cracks ran
-  double diameter = 0.0, thickness = 0.0; // m
+  double diameter = 0.0, thickness = 0.0; // m: those sigma_t uses
+  bool nominal = false;                   // whether they are the nominal ones
   Vec3 centre = Vec3::Zero();             // m, of the disc; the load acts along z through it
 };
 
 // Unconfined compression of a cylinder (axis z) between two platens placed on its ends.
-UcsResult run_ucs(Model specimen, const CompressionTestSpec& spec, const Progress& progress = {});
+// The axial stress is the platen force over the area of nominal_diameter (m), the diameter
+// the specimen was made to, as a lab takes it; 0: the diameter across the particles' outer
+// extents (which exceeds the cut's by up to a particle diameter). Strains are from the platen
+// gap, starting from the specimen's height between its end faces.
+UcsResult run_ucs(Model specimen, const CompressionTestSpec& spec, const Progress& progress = {},
+                  double nominal_diameter = 0.0);
 
 // A disc (axis y) loaded across its diameter along z: seated, then strain-controlled until
-// the force has dropped for good; the tensile strength from the largest force.
+// the force has dropped for good; the tensile strength from the largest force, over the
+// nominal diameter and thickness (m) when given (0: from the particles' extents).
 BrazilianResult run_brazilian(Model specimen, const CompressionTestSpec& spec,
-                              const Progress& progress = {});
+                              const Progress& progress = {}, double nominal_diameter = 0.0,
+                              double nominal_thickness = 0.0);
 
 // The curve as CSV text (header, SI units).
 std::string curve_csv(const std::vector<CurvePoint>& curve);
