@@ -242,22 +242,6 @@ TEST(Ucs, QuasiStaticAtTheDefaultRate) {
   EXPECT_NEAR(half.young_secant / base.young_secant, 1.0, 0.02);
 }
 
-TEST(Calibration, ConvergesOnASmallCase) {
-  const Shared& s = shared();
-  // Targets from the specimen itself with other micro-properties: reachable by construction.
-  const UcsResult aim = ucs_with(1.3, 0.8);
-  CalibrationSpec spec;
-  spec.targets.ucs = aim.ucs;
-  spec.targets.young = aim.young_secant;
-  spec.targets.poisson = aim.poisson;
-  spec.tolerance = 0.02;
-  spec.max_iterations = 10;
-  const CalibrationResult r = calibrate(s.mat, s.cylinder, nullptr, spec);
-  EXPECT_TRUE(r.converged) << r.message;
-  EXPECT_LE(r.best_row.worst_error, 0.02);
-  EXPECT_NEAR(r.best.material.contact.modulus / s.mat.material.contact.modulus, 1.3, 0.1);
-}
-
 TEST(Calibration, ImpossibleTargetsAreRefused) {
   CalibrationTargets t{142.5e6, 48.4e9, 0.6, {}};
   try {

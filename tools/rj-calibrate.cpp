@@ -1,30 +1,78 @@
-// rj-calibrate: tunes a material file's micro-properties until simulated UCS and Brazilian
-// tests match lab values; with --test it runs one lab test on a specimen file instead.
+// rj-calibrate: tunes a material file's micro-properties until the mean of simulated UCS (and
+// Brazilian) tests over several seeds matches lab values, every trial on specimens made from
+// the trial material; with --test it runs one lab test on a specimen file instead.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <omp.h>
 #include <sstream>
 
 #include "common/cli.hpp"
 #include "io/atomic_file.hpp"
 #include "io/material_file.hpp"
-#include "io/model_state.hpp"
 #include "procedure/calibration.hpp"
+#include "procedure/specimen_file.hpp"
 
 namespace {
 
-std::string specimen_json(const rj::SpecimenSpec& s, const rj::SpecimenReport& r) {
-  char buf[512];
-  std::snprintf(
-      buf, sizeof buf,
-      "{\"shape\": \"%s\", \"size_m\": [%.9g, %.9g, %.9g], \"rmin_m\": %.9g, \"ratio\": %.6g, "
-      "\"seed\": %lu, \"particles\": %zu, \"particles_across_diameter\": %.2f, "
-      "\"porosity\": %.6f, \"bonds\": %zu}",
-      rj::shape_name(s.shape), s.size.x(), s.size.y(), s.size.z(), s.rmin, s.ratio,
-      static_cast<unsigned long>(s.seed), r.particles, s.size.x() / (s.rmin * (1.0 + s.ratio)),
-      r.porosity, r.bonds);
-  return buf;
+using nlohmann::json;
+
+constexpr double default_across = 15.0; // particles across the cylinder, D / (rmin + rmax)
+constexpr double warn_across = 10.0;
+
+json seed_json(const rj::SeedResult& s, bool tensile) {
+  json j = {{"seed", s.seed},
+            {"particles", s.particles},
+            {"ucs_pa", s.ucs},
+            {"young_pa", s.young},
+            {"poisson", s.poisson}};
+  if (tensile) {
+    j["disc_particles"] = s.disc_particles;
+    j["tensile_pa"] = s.tensile;
+    j["split"] = s.split;
+  }
+  return j;
+}
+
+json row_json(const rj::CalibrationRow& r, bool tensile) {
+  json j = {{"iteration", r.iteration},
+            {"modulus_pa", r.modulus},
+            {"stiffness_ratio", r.stiffness_ratio},
+            {"tensile_mean_pa", r.tensile_mean},
+            {"shear_mean_pa", r.shear_mean},
+            {"ucs_pa", {{"mean", r.ucs}, {"sd", r.ucs_sd}}},
+            {"young_pa", {{"mean", r.young}, {"sd", r.young_sd}}},
+            {"poisson", {{"mean", r.poisson}, {"sd", r.poisson_sd}}},
+            {"worst_error", r.worst_error}};
+  if (tensile) {
+    j["tensile_pa"] = {{"mean", r.tensile}, {"sd", r.tensile_sd}};
+    j["split"] = r.split;
+  }
+  json seeds = json::array();
+  for (const rj::SeedResult& s : r.seeds) seeds.push_back(seed_json(s, tensile));
+  j["seeds"] = seeds;
+  return j;
+}
+
+void print_row(const rj::CalibrationRow& r, bool tensile) {
+  std::printf("iteration %d: Ec = Eb %.5g Pa, kappa %.4f, sigma_c %.5g Pa, tau_c %.5g Pa\n",
+              r.iteration, r.modulus, r.stiffness_ratio, r.tensile_mean, r.shear_mean);
+  std::printf("  %6s %12s %12s %8s", "seed", "UCS_Pa", "E_Pa", "nu");
+  if (tensile) std::printf(" %12s", "sigma_t_Pa");
+  std::printf("\n");
+  for (const rj::SeedResult& s : r.seeds) {
+    std::printf("  %6lu %12.5g %12.5g %8.4f", static_cast<unsigned long>(s.seed), s.ucs, s.young,
+                s.poisson);
+    if (tensile) std::printf(" %12.5g%s", s.tensile, s.split ? "" : " (no split)");
+    std::printf("\n");
+  }
+  std::printf("  %6s %12.5g %12.5g %8.4f", "mean", r.ucs, r.young, r.poisson);
+  if (tensile) std::printf(" %12.5g", r.tensile);
+  std::printf("\n  %6s %12.5g %12.5g %8.4f", "sd", r.ucs_sd, r.young_sd, r.poisson_sd);
+  if (tensile) std::printf(" %12.5g", r.tensile_sd);
+  std::printf("\n  worst error of the means: %.2f%%\n", 100.0 * r.worst_error);
+  std::fflush(stdout);
 }
 
 } // namespace
@@ -32,51 +80,69 @@ std::string specimen_json(const rj::SpecimenSpec& s, const rj::SpecimenReport& r
 int main(int argc, char** argv) {
   return rj::cli::run("rj-calibrate", [&] {
     namespace po = rj::cli::po;
-    po::options_description opts("rj-calibrate options");
+    po::options_description opts("rj-calibrate options (lengths and stresses take unit suffixes: "
+                                 "8mm, 142.5MPa, 48.4GPa; bare numbers are SI: m, Pa)");
     opts.add_options()("material", po::value<std::string>(), "starting material file (INI)")(
-        "target-ucs", po::value<std::string>(), "lab UCS (stress)")(
-        "target-young", po::value<std::string>(), "lab Young's modulus (stress)")(
-        "target-poisson", po::value<double>(), "lab Poisson's ratio")(
-        "target-tensile", po::value<std::string>(), "lab Brazilian tensile strength (stress)")(
+        "target-ucs", po::value<std::string>(), "lab UCS (stress, e.g. 142.5MPa)")(
+        "target-young", po::value<std::string>(),
+        "lab Young's modulus, matched by the secant modulus at 50% of the peak (stress, e.g. "
+        "48.4GPa)")("target-poisson", po::value<double>(),
+                    "lab Poisson's ratio (number, in (0, 0.35))")(
+        "target-tensile", po::value<std::string>(),
+        "lab Brazilian tensile strength (stress); adds a Brazilian disc per seed")(
         "tolerance", po::value<std::string>()->default_value("1%"),
-        "relative tolerance on every target")("max-iterations", po::value<int>()->default_value(10),
-                                              "most calibration iterations")(
-        "diameter", po::value<std::string>()->default_value("10mm"),
-        "UCS cylinder diameter (H = 2D)")("rmin", po::value<std::string>()->default_value("0.4mm"),
-                                          "smallest particle radius")(
-        "ratio", po::value<double>()->default_value(1.66), "largest / smallest radius")(
-        "seed", po::value<unsigned long>()->default_value(1), "random seed of the specimens")(
+        "relative tolerance on every target's mean over the seeds (number or %)")(
+        "max-iterations", po::value<int>()->default_value(10), "most calibration iterations")(
+        "seeds", po::value<int>()->default_value(5),
+        "specimens per trial (seeds --seed .. --seed + N - 1); the targets are matched on the "
+        "mean")("seed", po::value<unsigned long>()->default_value(1), "first random seed")(
+        "rmin", po::value<std::string>()->default_value("0.4mm"),
+        "smallest particle radius (length): calibrate at the resolution the joint model uses")(
+        "ratio", po::value<double>()->default_value(1.66),
+        "largest / smallest particle radius (number)")(
+        "like", po::value<std::string>(),
+        "copy rmin and ratio from this specimen file (.vtp made by rj-specimen), instead of "
+        "--rmin and --ratio")(
+        "diameter", po::value<std::string>(),
+        "UCS cylinder diameter (length; height 2 D); default: 15 particles across, "
+        "15 (rmin + rmax). Fewer than 10 across gives a warning")(
         "strain-per-step", po::value<double>()->default_value(2.5e-7),
-        "platen strain per time step (halving it changes the UCS by 1.4%)")(
-        "disc-strain-per-step", po::value<double>()->default_value(1.25e-7),
-        "Brazilian jaws' closure per time step over the diameter (halving it changes the "
-        "granite disc's peak by 2.4%)")(
+        "UCS platens' axial strain per time step (number; halving it changes the UCS by "
+        "1.4%)")("disc-strain-per-step", po::value<double>()->default_value(1.25e-7),
+                 "Brazilian jaws' closure per time step over the diameter (number; halving it "
+                 "changes the granite disc's peak by 2.4%)")(
         "disc-diameter", po::value<std::string>(),
-        "Brazilian disc diameter (thickness D/2; default: the cylinder's, or 18 particles "
-        "across if that is wider)")(
+        "Brazilian disc diameter (length; thickness D/2); default: the cylinder's, or 18 "
+        "particles across, 18 (rmin + rmax), if that is wider")(
         "jaw-radius-ratio", po::value<double>()->default_value(1.5),
-        "Brazilian jaws' radius over the disc's (ISRM: 1.5; 0: flat platens)")(
+        "Brazilian jaws' radius over the disc's (number; ISRM: 1.5; 0: flat platens)")(
         "jaw-stiffness", po::value<double>()->default_value(1.0),
-        "Brazilian jaws' contact stiffness over a particle's (below 1: a soft bearing strip)")(
-        "jaw-zone", po::value<double>()->default_value(0.1),
-        "Brazilian: bonds within this depth of either jaw, as a fraction of the diameter, do "
-        "not break (0: all can)")(
+        "Brazilian jaws' contact stiffness over a particle's (number; below 1: a soft bearing "
+        "strip)")("jaw-zone", po::value<double>()->default_value(0.1),
+                  "Brazilian: bonds within this depth of either jaw, as a fraction of the "
+                  "diameter, do not break (number; 0: all can)")(
         "crack-hold", po::value<int>()->default_value(500),
         "Brazilian: the platens stop whenever a bond breaks until none has for this many "
-        "steps (0: never)")("test", po::value<std::string>(),
-                            "run one test instead: ucs or brazilian (needs --specimen)")(
-        "specimen", po::value<std::string>(), "specimen file for --test")(
-        "csv", po::value<std::string>(), "stress-strain curve of --test")(
-        "threads", po::value<int>()->default_value(0), "OpenMP threads (0: default)")(
-        "output,o", po::value<std::string>(), "calibrated material file")(
+        "time steps (0: never)")("test", po::value<std::string>(),
+                                 "run one test instead: ucs or brazilian (needs --specimen)")(
+        "specimen", po::value<std::string>(),
+        "specimen file for --test; stresses over its nominal size when rj-specimen recorded it")(
+        "csv", po::value<std::string>(), "stress-strain curve of --test (CSV, SI units)")(
+        "threads", po::value<int>()->default_value(0),
+        "OpenMP threads (0: OMP_NUM_THREADS or all cores); the seeds run in parallel, each on "
+        "threads / seeds of them; the results do not depend on it")(
+        "output,o", po::value<std::string>(),
+        "calibrated material file (INI, with a [calibration] section)")(
         "report", po::value<std::string>(), "JSON report")("quiet,q", "no progress on stderr");
     po::variables_map vm;
     if (!rj::cli::parse(
             argc, argv, "rj-calibrate",
             "rj-calibrate --material START.ini --target-ucs 142.5MPa --target-young 48.4GPa "
-            "--target-poisson 0.25 [--target-tensile T] [--tolerance 1%] "
-            "[--max-iterations 10] -o CALIBRATED.ini --report CAL.json\n"
-            "rj-calibrate --test ucs|brazilian --specimen S.vtp [--csv CURVE.csv]",
+            "--target-poisson 0.25 [--target-tensile T] [--rmin 0.4mm --ratio 1.66 | --like "
+            "S.vtp] [--seeds 5] [--tolerance 1%] [--max-iterations 10] -o CALIBRATED.ini "
+            "--report CAL.json\n"
+            "       rj-calibrate --test ucs|brazilian --specimen S.vtp [--csv CURVE.csv] "
+            "[--report R.json]",
             opts, nullptr, vm))
       return 0;
     rj::cli::require_output_dir(vm, "output");
@@ -111,41 +177,63 @@ int main(int argc, char** argv) {
 
     if (vm.count("test")) {
       const std::string kind = vm["test"].as<std::string>();
+      if (kind != "ucs" && kind != "brazilian")
+        throw std::invalid_argument("--test must be ucs or brazilian, not '" + kind + "'");
       if (!vm.count("specimen")) throw std::invalid_argument("--test needs --specimen");
-      const rj::Model m = rj::load_model(vm["specimen"].as<std::string>());
-      char json[512];
+      std::optional<rj::SpecimenSpec> nominal;
+      const rj::Model m = rj::load_specimen(vm["specimen"].as<std::string>(), &nominal);
+      const rj::SpecimenShape wanted =
+          kind == "ucs" ? rj::SpecimenShape::cylinder : rj::SpecimenShape::disc;
+      if (nominal && nominal->shape != wanted)
+        throw std::invalid_argument(std::string("--test ") + kind + " needs a " +
+                                    rj::shape_name(wanted) + ", and the specimen is a " +
+                                    rj::shape_name(nominal->shape));
+      if (!nominal)
+        progress("the specimen file records no nominal size: stresses over the particles' "
+                 "outer extents");
+      json j;
       std::string csv;
       bool split = true;
       if (kind == "ucs") {
-        const rj::UcsResult r = rj::run_ucs(m, test, progress);
-        std::snprintf(
-            json, sizeof json,
-            "{\"test\": \"ucs\", \"ucs_pa\": %.6g, \"young_secant_pa\": %.6g, "
-            "\"young_tangent_pa\": %.6g, \"poisson\": %.4f, \"peak_strain\": %.6g, "
-            "\"tensile_cracks_at_peak\": %zu, \"shear_cracks_at_peak\": %zu, \"steps\": %ld}\n",
-            r.ucs, r.young_secant, r.young_tangent, r.poisson, r.peak_strain,
-            r.tensile_cracks_at_peak, r.shear_cracks_at_peak, static_cast<long>(r.steps));
-        csv = rj::curve_csv(r.curve);
-      } else if (kind == "brazilian") {
-        const rj::BrazilianResult r = rj::run_brazilian(m, test, progress);
-        split = r.split;
-        std::snprintf(json, sizeof json,
-                      "{\"test\": \"brazilian\", \"tensile_pa\": %.6g, \"peak_force_n\": %.6g, "
-                      "\"peak_strain\": %.6g, \"diameter_m\": %.6g, \"thickness_m\": %.6g, "
-                      "\"cracks_at_peak\": %zu, \"cracks_at_end\": %zu, \"split\": %s, "
-                      "\"steps\": %ld, \"held_steps\": %ld}\n",
-                      r.tensile_strength, r.peak_force, r.peak_strain, r.diameter, r.thickness,
-                      r.cracks_at_peak, r.cracks_at_end, r.split ? "true" : "false",
-                      static_cast<long>(r.steps), static_cast<long>(r.held_steps));
+        const rj::UcsResult r = rj::run_ucs(m, test, progress, nominal ? nominal->size.x() : 0.0);
+        j = {{"test", "ucs"},
+             {"ucs_pa", r.ucs},
+             {"young_secant_pa", r.young_secant},
+             {"young_tangent_pa", r.young_tangent},
+             {"poisson", r.poisson},
+             {"peak_strain", r.peak_strain},
+             {"diameter_m", r.diameter},
+             {"height_m", r.height},
+             {"area_from", r.nominal ? "nominal" : "extents"},
+             {"tensile_cracks_at_peak", r.tensile_cracks_at_peak},
+             {"shear_cracks_at_peak", r.shear_cracks_at_peak},
+             {"steps", r.steps}};
         csv = rj::curve_csv(r.curve);
       } else {
-        throw std::invalid_argument("--test must be ucs or brazilian, not '" + kind + "'");
+        const rj::BrazilianResult r =
+            rj::run_brazilian(m, test, progress, nominal ? nominal->size.x() : 0.0,
+                              nominal ? nominal->size.y() : 0.0);
+        split = r.split;
+        j = {{"test", "brazilian"},
+             {"tensile_pa", r.tensile_strength},
+             {"peak_force_n", r.peak_force},
+             {"peak_strain", r.peak_strain},
+             {"diameter_m", r.diameter},
+             {"thickness_m", r.thickness},
+             {"area_from", r.nominal ? "nominal" : "extents"},
+             {"cracks_at_peak", r.cracks_at_peak},
+             {"cracks_at_end", r.cracks_at_end},
+             {"split", r.split},
+             {"steps", r.steps},
+             {"held_steps", r.held_steps}};
+        csv = rj::curve_csv(r.curve);
       }
+      const std::string text = j.dump() + "\n";
       if (vm.count("csv")) rj::write_file_atomic(vm["csv"].as<std::string>(), csv);
       if (vm.count("report"))
-        rj::write_file_atomic(vm["report"].as<std::string>(), json);
+        rj::write_file_atomic(vm["report"].as<std::string>(), text);
       else
-        std::fputs(json, stdout);
+        std::fputs(text.c_str(), stdout);
       if (!split) {
         rj::cli::info("rj-calibrate",
                       "the disc did not split through its centre: the jaws crushed its rim up to "
@@ -159,7 +247,6 @@ int main(int argc, char** argv) {
     for (const char* k :
          {"material", "target-ucs", "target-young", "target-poisson", "output", "report"})
       if (!vm.count(k)) throw std::invalid_argument(std::string("--") + k + " is required");
-    const rj::MaterialFile start = rj::read_material_file(vm["material"].as<std::string>());
     rj::CalibrationSpec spec;
     spec.targets.ucs = rj::cli::quantity(vm, "target-ucs", rj::Dimension::stress);
     spec.targets.young = rj::cli::quantity(vm, "target-young", rj::Dimension::stress);
@@ -169,87 +256,104 @@ int main(int argc, char** argv) {
     spec.tolerance = rj::cli::quantity(vm, "tolerance", rj::Dimension::dimensionless);
     spec.max_iterations = vm["max-iterations"].as<int>();
     spec.test = test;
+    spec.threads = threads;
     rj::check_targets(spec.targets);
     if (!(spec.tolerance > 0.0 && spec.tolerance < 1.0))
       throw std::invalid_argument("--tolerance must lie in (0, 100%)");
     if (spec.max_iterations < 1) throw std::invalid_argument("--max-iterations must be at least 1");
+    const int nseeds = vm["seeds"].as<int>();
+    if (nseeds < 1 || nseeds > 1000) throw std::invalid_argument("--seeds must lie in [1, 1000]");
 
-    rj::SpecimenSpec cyl;
-    cyl.shape = rj::SpecimenShape::cylinder;
-    const double d = rj::cli::quantity(vm, "diameter", rj::Dimension::length);
-    cyl.size = rj::Vec3(d, d, 2.0 * d);
-    cyl.rmin = rj::cli::quantity(vm, "rmin", rj::Dimension::length);
-    cyl.ratio = vm["ratio"].as<double>();
-    cyl.seed = vm["seed"].as<unsigned long>();
-    cyl.porosity = start.porosity;
-    cyl.isotropic_stress = start.isotropic_stress;
-    cyl.bond_gap = start.bond_gap_ratio;
-    rj::SpecimenReport cyl_report;
-    const rj::Model cylinder = rj::make_specimen(start.material, cyl, &cyl_report, progress);
-    rj::SpecimenSpec dsc = cyl;
-    dsc.shape = rj::SpecimenShape::disc;
-    // A disc of few grains across is crushed at the jaws before it splits (docs/calibration.md).
-    const double across = 18.0 * cyl.rmin * (1.0 + cyl.ratio);
-    const double dd = vm.count("disc-diameter")
-                          ? rj::cli::quantity(vm, "disc-diameter", rj::Dimension::length)
-                          : std::max(d, across);
-    if (!(dd > 0.0)) throw std::invalid_argument("--disc-diameter must be positive");
-    dsc.size = rj::Vec3(dd, 0.5 * dd, dd);
-    rj::Model disc;
-    rj::SpecimenReport disc_report;
-    if (spec.targets.tensile) disc = rj::make_specimen(start.material, dsc, &disc_report, progress);
-
-    std::printf("%4s %12s %8s %12s %12s | %12s %12s %8s %12s %8s\n", "iter", "Ec=Eb_Pa", "kappa",
-                "sigma_c_Pa", "tau_c_Pa", "UCS_Pa", "E_Pa", "nu", "sigma_t_Pa", "error");
-    std::fflush(stdout);
-    const rj::CalibrationResult r = rj::calibrate(
-        start, cylinder, spec.targets.tensile ? &disc : nullptr, spec,
-        [&](const rj::CalibrationRow& row) {
-          std::printf("%4d %12.5g %8.4f %12.5g %12.5g | %12.5g %12.5g %8.4f %12.5g %7.2f%%\n",
-                      row.iteration, row.modulus, row.stiffness_ratio, row.tensile_mean,
-                      row.shear_mean, row.ucs, row.young, row.poisson, row.tensile,
-                      100.0 * row.worst_error);
-          std::fflush(stdout);
-        },
-        {});
-    std::ostringstream json;
-    json.precision(9);
-    json << "{\"targets\": {\"ucs_pa\": " << spec.targets.ucs
-         << ", \"young_pa\": " << spec.targets.young << ", \"poisson\": " << spec.targets.poisson
-         << ", \"tensile_pa\": ";
-    if (spec.targets.tensile)
-      json << *spec.targets.tensile;
-    else
-      json << "null";
-    json << "}, \"tolerance\": " << spec.tolerance
-         << ", \"converged\": " << (r.converged ? "true" : "false") << ", \"message\": \""
-         << r.message << "\", \"achieved\": {\"ucs_pa\": " << r.best_row.ucs
-         << ", \"young_pa\": " << r.best_row.young << ", \"poisson\": " << r.best_row.poisson
-         << ", \"tensile_pa\": ";
-    if (spec.targets.tensile)
-      json << r.best_row.tensile;
-    else
-      json << "null";
-    json << "}, \"best_iteration\": " << r.best_row.iteration << ", \"iterations\": [";
-    for (size_t k = 0; k < r.rows.size(); ++k) {
-      const rj::CalibrationRow& row = r.rows[k];
-      json << (k ? ", " : "") << "{\"iteration\": " << row.iteration
-           << ", \"modulus_pa\": " << row.modulus
-           << ", \"stiffness_ratio\": " << row.stiffness_ratio
-           << ", \"tensile_mean_pa\": " << row.tensile_mean
-           << ", \"shear_mean_pa\": " << row.shear_mean << ", \"ucs_pa\": " << row.ucs
-           << ", \"young_pa\": " << row.young << ", \"poisson\": " << row.poisson
-           << ", \"tensile_pa\": " << row.tensile << ", \"worst_error\": " << row.worst_error
-           << "}";
+    rj::CalibrationSpecimens& sp = spec.specimens;
+    if (vm.count("like")) {
+      if (!vm["rmin"].defaulted() || !vm["ratio"].defaulted())
+        throw std::invalid_argument("--like copies rmin and ratio from the specimen: give "
+                                    "neither --rmin nor --ratio with it");
+      const rj::Resolution r = rj::specimen_resolution(vm["like"].as<std::string>());
+      sp.rmin = r.rmin, sp.ratio = r.ratio;
+      std::ostringstream msg;
+      msg << "rmin " << sp.rmin * 1e3 << " mm, ratio " << sp.ratio << " from "
+          << vm["like"].as<std::string>()
+          << (r.recorded ? "" : " (not recorded in the file: from its particles' radii)");
+      progress(msg.str());
+    } else {
+      sp.rmin = rj::cli::quantity(vm, "rmin", rj::Dimension::length);
+      sp.ratio = vm["ratio"].as<double>();
     }
-    json << "], \"specimen\": " << specimen_json(cyl, cyl_report);
-    if (spec.targets.tensile) json << ", \"disc\": " << specimen_json(dsc, disc_report);
-    json << "}\n";
+    if (!(sp.rmin > 0.0)) throw std::invalid_argument("--rmin must be positive");
+    if (!(sp.ratio >= 1.0 && sp.ratio <= 10.0))
+      throw std::invalid_argument("--ratio must lie in [1, 10]");
+    const double grain = sp.rmin * (1.0 + sp.ratio); // rmin + rmax
+    const double d = vm.count("diameter") ? rj::cli::quantity(vm, "diameter", rj::Dimension::length)
+                                          : default_across * grain;
+    if (!(d > 0.0)) throw std::invalid_argument("--diameter must be positive");
+    sp.cylinder_size = rj::Vec3(d, d, 2.0 * d);
+    if (d / grain < warn_across) {
+      std::ostringstream msg;
+      msg << "warning: the cylinder is " << d / grain
+          << " particles across (D / (rmin + rmax)); below 10 its UCS and E depend strongly on "
+             "the resolution (docs/calibration.md)";
+      rj::cli::info("rj-calibrate", msg.str());
+    }
+    const unsigned long first = vm["seed"].as<unsigned long>();
+    sp.seeds.clear();
+    for (int k = 0; k < nseeds; ++k) sp.seeds.push_back(first + static_cast<unsigned long>(k));
+    if (spec.targets.tensile) {
+      // A disc of few grains across is crushed at the jaws before it splits (docs/calibration.md).
+      const double dd = vm.count("disc-diameter")
+                            ? rj::cli::quantity(vm, "disc-diameter", rj::Dimension::length)
+                            : std::max(d, 18.0 * grain);
+      if (!(dd > 0.0)) throw std::invalid_argument("--disc-diameter must be positive");
+      sp.disc_size = rj::Vec3(dd, 0.5 * dd, dd);
+    } else if (vm.count("disc-diameter")) {
+      throw std::invalid_argument("--disc-diameter needs --target-tensile");
+    }
+    const rj::MaterialFile start = rj::read_material_file(vm["material"].as<std::string>());
+    {
+      std::ostringstream msg;
+      msg << sp.seeds.size() << " seeds per trial, cylinder " << d * 1e3 << " mm x "
+          << 2.0 * d * 1e3 << " mm (" << d / grain << " particles across), rmin " << sp.rmin * 1e3
+          << " mm, ratio " << sp.ratio;
+      if (spec.targets.tensile)
+        msg << "; disc " << sp.disc_size.x() * 1e3 << " mm x " << sp.disc_size.y() * 1e3 << " mm";
+      progress(msg.str());
+    }
+
+    const bool tensile = spec.targets.tensile.has_value();
+    const rj::CalibrationResult r = rj::calibrate(
+        start, spec, [&](const rj::CalibrationRow& row) { print_row(row, tensile); }, progress);
+
+    json report;
+    report["targets"] = {{"ucs_pa", spec.targets.ucs},
+                         {"young_pa", spec.targets.young},
+                         {"poisson", spec.targets.poisson},
+                         {"tensile_pa", tensile ? json(*spec.targets.tensile) : json(nullptr)}};
+    report["tolerance"] = spec.tolerance;
+    report["converged"] = r.converged;
+    report["message"] = r.message;
+    report["achieved"] = row_json(r.best_row, tensile);
+    report["best_iteration"] = r.best_row.iteration;
+    json rows = json::array();
+    for (const rj::CalibrationRow& row : r.rows) rows.push_back(row_json(row, tensile));
+    report["iterations"] = rows;
+    report["specimen"] = {{"shape", "cylinder"},
+                          {"size_m", {d, d, 2.0 * d}},
+                          {"rmin_m", sp.rmin},
+                          {"ratio", sp.ratio},
+                          {"particles_across_diameter", d / grain},
+                          {"seeds", sp.seeds}};
+    if (tensile)
+      report["disc"] = {{"shape", "disc"},
+                        {"size_m", {sp.disc_size.x(), sp.disc_size.y(), sp.disc_size.z()}},
+                        {"particles_across_diameter", sp.disc_size.x() / grain}};
+    rj::MaterialFile best = r.best;
+    best.calibration = rj::calibration_record(spec, r);
     std::ostringstream heading;
-    heading << "Calibrated by rj-calibrate from " << vm["material"].as<std::string>() << ": "
+    heading << "Calibrated by rj-calibrate from "
+            << std::filesystem::path(vm["material"].as<std::string>()).filename().string() << ": "
             << r.message;
-    rj::write_material_file(vm["output"].as<std::string>(), r.best, heading.str());
-    rj::write_file_atomic(vm["report"].as<std::string>(), json.str());
+    rj::write_material_file(vm["output"].as<std::string>(), best, heading.str());
+    rj::write_file_atomic(vm["report"].as<std::string>(), report.dump(1) + "\n");
     if (!r.converged) {
       rj::cli::info("rj-calibrate", r.message + "; the best result is written");
       return 3;

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <omp.h>
 #include <sstream>
 #include <stdexcept>
 
+#include "procedure/specimen_file.hpp"
 #include "solve/neighbors.hpp"
 
 namespace rj {
@@ -26,6 +29,7 @@ void check_targets(const CalibrationTargets& t) {
 MaterialFile with_parameters(const MaterialFile& start, double modulus, double stiffness_ratio,
                              double tensile_mean, double shear_mean) {
   MaterialFile m = start;
+  m.calibration.reset(); // a trial is not calibrated yet
   Material& t = m.material;
   const ParallelBondProperties& b0 = start.material.bond;
   t.contact.modulus = t.bond.modulus = modulus;
@@ -64,19 +68,110 @@ double rel_error(double value, double target) {
 
 } // namespace
 
-CalibrationResult calibrate(const MaterialFile& start, const Model& cylinder, const Model* disc,
-                            const CalibrationSpec& spec,
+Stats seed_stats(const std::vector<double>& values) {
+  Stats s;
+  if (values.empty()) return s;
+  const double n = static_cast<double>(values.size());
+  for (double v : values) s.mean += v;
+  s.mean /= n;
+  if (values.size() < 2) return s;
+  double sum = 0.0;
+  for (double v : values) sum += (v - s.mean) * (v - s.mean);
+  s.sd = std::sqrt(sum / (n - 1.0));
+  return s;
+}
+
+SpecimenSpec calibration_cylinder(const MaterialFile& m, const CalibrationSpecimens& s,
+                                  uint64_t seed) {
+  return specimen_spec_for(m, SpecimenShape::cylinder, s.cylinder_size, s.rmin, s.ratio, seed);
+}
+
+SpecimenSpec calibration_disc(const MaterialFile& m, const CalibrationSpecimens& s, uint64_t seed) {
+  return specimen_spec_for(m, SpecimenShape::disc, s.disc_size, s.rmin, s.ratio, seed);
+}
+
+TrialResult test_material(const MaterialFile& m, const CalibrationSpec& spec,
+                          const Progress& progress) {
+  const CalibrationSpecimens& s = spec.specimens;
+  if (s.seeds.empty()) throw std::invalid_argument("calibration: no seeds given");
+  if (spec.threads < 0) throw std::invalid_argument("calibration: negative thread count");
+  const bool with_disc = s.disc_size.minCoeff() > 0.0;
+  const int n = static_cast<int>(s.seeds.size());
+  const int threads = spec.threads > 0 ? spec.threads : omp_get_max_threads();
+  const int outer = std::clamp(threads, 1, n);
+  const int inner = std::max(1, threads / outer);
+  std::vector<SeedResult> rows(s.seeds.size());
+  std::vector<std::exception_ptr> errors(s.seeds.size());
+  auto say = [&](const std::string& text) {
+    if (!progress) return;
+#pragma omp critical(rj_calibration_progress)
+    progress(text);
+  };
+  const int levels = omp_get_max_active_levels();
+  omp_set_max_active_levels(inner > 1 ? 2 : 1);
+  // Each seed is independent and the solver's results do not depend on its thread count: the
+  // rows are the same whatever the threads.
+#pragma omp parallel for num_threads(outer) schedule(dynamic, 1)
+  for (int k = 0; k < n; ++k) {
+    omp_set_num_threads(inner);
+    try {
+      SeedResult& r = rows[k];
+      r.seed = s.seeds[k];
+      const SpecimenSpec cs = calibration_cylinder(m, s, r.seed);
+      SpecimenReport rep;
+      const Model cylinder = make_specimen(m.material, cs, &rep);
+      r.particles = rep.particles;
+      const UcsResult u = run_ucs(cylinder, spec.test, {}, cs.size.x());
+      r.ucs = u.ucs, r.young = u.young_secant, r.poisson = u.poisson;
+      std::ostringstream msg;
+      msg << "seed " << r.seed << ": " << r.particles << " particles, UCS " << r.ucs / 1e6
+          << " MPa, E " << r.young / 1e9 << " GPa, nu " << r.poisson;
+      if (with_disc) {
+        const SpecimenSpec ds = calibration_disc(m, s, r.seed);
+        SpecimenReport drep;
+        const Model disc = make_specimen(m.material, ds, &drep);
+        r.disc_particles = drep.particles;
+        const BrazilianResult b = run_brazilian(disc, spec.test, {}, ds.size.x(), ds.size.y());
+        r.tensile = b.tensile_strength, r.split = b.split;
+        msg << "; disc of " << r.disc_particles << " particles: sigma_t " << r.tensile / 1e6
+            << " MPa" << (r.split ? "" : " (did not split: a lower bound)");
+      }
+      say(msg.str());
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  }
+  omp_set_max_active_levels(levels);
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  TrialResult out;
+  out.seeds = rows;
+  std::vector<double> ucs, young, poisson, tensile;
+  for (const SeedResult& r : rows) {
+    ucs.push_back(r.ucs), young.push_back(r.young), poisson.push_back(r.poisson);
+    tensile.push_back(r.tensile);
+    out.split = out.split && r.split;
+  }
+  out.ucs = seed_stats(ucs), out.young = seed_stats(young), out.poisson = seed_stats(poisson);
+  if (with_disc) out.tensile = seed_stats(tensile);
+  return out;
+}
+
+CalibrationResult calibrate(const MaterialFile& start, const CalibrationSpec& spec,
                             const std::function<void(const CalibrationRow&)>& on_row,
                             const Progress& progress) {
   const CalibrationTargets& t = spec.targets;
   check_targets(t);
-  if (t.tensile && !disc) throw std::invalid_argument("a tensile target needs a disc specimen");
+  if (t.tensile && !(spec.specimens.disc_size.minCoeff() > 0.0))
+    throw std::invalid_argument("a tensile target needs a disc specimen");
   if (spec.max_iterations < 1)
     throw std::invalid_argument("the maximum number of iterations must be at least 1");
   if (!(spec.tolerance > 0.0)) throw std::invalid_argument("the tolerance must be positive");
+  if (spec.specimens.seeds.empty()) throw std::invalid_argument("calibration: no seeds given");
+  CalibrationSpec trial_spec = spec;
+  if (!t.tensile) trial_spec.specimens.disc_size = Vec3::Zero();
 
   CalibrationResult out;
-  const Material& base = cylinder.material;
   double modulus = start.material.contact.modulus;
   double kappa = start.material.contact.stiffness_ratio;
   double tensile = start.material.bond.tensile_mean;
@@ -86,21 +181,21 @@ CalibrationResult calibrate(const MaterialFile& start, const Model& cylinder, co
   double best_error = 1e300;
   for (int it = 1; it <= spec.max_iterations; ++it) {
     const MaterialFile trial = with_parameters(start, modulus, kappa, tensile, shear);
-    const UcsResult ucs = run_ucs(rematerial(cylinder, base, trial.material), spec.test, progress);
+    const TrialResult tr = test_material(trial, trial_spec, progress);
     CalibrationRow row;
     row.iteration = it;
     row.modulus = modulus, row.stiffness_ratio = kappa, row.tensile_mean = tensile,
     row.shear_mean = shear;
-    row.ucs = ucs.ucs, row.young = ucs.young_secant, row.poisson = ucs.poisson;
+    row.ucs = tr.ucs.mean, row.young = tr.young.mean, row.poisson = tr.poisson.mean;
+    row.ucs_sd = tr.ucs.sd, row.young_sd = tr.young.sd, row.poisson_sd = tr.poisson.sd;
+    row.seeds = tr.seeds;
     if (t.tensile) {
-      const BrazilianResult b =
-          run_brazilian(rematerial(*disc, disc->material, trial.material), spec.test, progress);
       // A disc crushed at the jaws without splitting is at least as strong as its peak says:
       // the secant step on that lower bound still weakens the tensile bonds towards a split.
-      row.tensile = b.tensile_strength;
-      row.split = b.split;
-      if (!b.split && progress)
-        progress("the disc did not split through its centre (its rim was crushed): its peak is "
+      row.tensile = tr.tensile.mean, row.tensile_sd = tr.tensile.sd;
+      row.split = tr.split;
+      if (!tr.split && progress)
+        progress("a disc did not split through its centre (its rim was crushed): its peak is "
                  "a lower bound of the tensile strength");
     }
     row.worst_error = std::max({rel_error(row.ucs, t.ucs), rel_error(row.young, t.young),
@@ -175,6 +270,28 @@ CalibrationResult calibrate(const MaterialFile& start, const Model& cylinder, co
       << 100.0 * best_error << "% at iteration " << out.best_row.iteration;
   out.message = msg.str();
   return out;
+}
+
+CalibrationRecord calibration_record(const CalibrationSpec& spec, const CalibrationResult& r) {
+  CalibrationRecord c;
+  const CalibrationSpecimens& s = spec.specimens;
+  c.rmin = s.rmin, c.ratio = s.ratio;
+  c.diameter = s.cylinder_size.x(), c.height = s.cylinder_size.z();
+  c.seeds = s.seeds;
+  c.strain_per_step = spec.test.strain_per_step;
+  c.target_ucs = spec.targets.ucs, c.target_young = spec.targets.young;
+  c.target_poisson = spec.targets.poisson;
+  const CalibrationRow& b = r.best_row;
+  c.ucs_mean = b.ucs, c.ucs_sd = b.ucs_sd, c.young_mean = b.young, c.young_sd = b.young_sd;
+  c.poisson_mean = b.poisson, c.poisson_sd = b.poisson_sd;
+  if (spec.targets.tensile) {
+    c.target_tensile = *spec.targets.tensile;
+    c.tensile_mean = b.tensile, c.tensile_sd = b.tensile_sd;
+    c.disc_diameter = s.disc_size.x(), c.disc_thickness = s.disc_size.y();
+  }
+  c.iterations = static_cast<int>(r.rows.size());
+  c.converged = r.converged;
+  return c;
 }
 
 } // namespace rj

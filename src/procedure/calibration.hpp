@@ -2,7 +2,9 @@
 // Calibration of a bonded-particle material against lab values: the moduli Ec = Eb for
 // Young's modulus, the stiffness ratios kappa = kappab for Poisson's ratio, the bond strengths
 // for the UCS (and their tensile/shear ratio for the Brazilian strength), by secant updates
-// on simulated tests of one specimen.
+// on the mean of simulated tests over several seeds. Every trial material gets specimens of
+// its own, made from it as rj-specimen makes them (the genesis depends on the material).
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -20,19 +22,57 @@ struct CalibrationTargets {
   std::optional<double> tensile; // Pa (Brazilian)
 };
 
+// The specimens every trial is tested on: a cylinder (axis z, size as SpecimenSpec::size) and,
+// with a tensile target, a disc (axis y), each made once per seed from the trial material.
+struct CalibrationSpecimens {
+  Vec3 cylinder_size = Vec3(0.016, 0.016, 0.032); // m
+  Vec3 disc_size = Vec3::Zero();                  // m; zero: no disc
+  double rmin = 4e-4;                             // m
+  double ratio = 1.66;
+  std::vector<uint64_t> seeds = {1, 2, 3, 4, 5};
+};
+
 struct CalibrationSpec {
   CalibrationTargets targets;
-  double tolerance = 0.01; // relative, on every target
+  double tolerance = 0.01; // relative, on every target's mean over the seeds
   int max_iterations = 10;
   CompressionTestSpec test;
+  CalibrationSpecimens specimens;
+  // Seeds run in parallel on this many threads (0: omp_get_max_threads()), each seed's
+  // simulations on max(1, threads / seeds) threads. The results do not depend on it.
+  int threads = 0;
+};
+
+// One seed's specimens under one material.
+struct SeedResult {
+  uint64_t seed = 0;
+  size_t particles = 0, disc_particles = 0;
+  double ucs = 0.0, young = 0.0, poisson = 0.0; // Pa, Pa (secant at 50% of the peak), -
+  double tensile = 0.0;                         // Pa (with a disc)
+  bool split = true;                            // whether the disc split
+};
+
+// Mean and sample standard deviation (n - 1; 0 for one value).
+struct Stats {
+  double mean = 0.0, sd = 0.0;
+};
+Stats seed_stats(const std::vector<double>& values);
+
+// A material tested on every seed.
+struct TrialResult {
+  std::vector<SeedResult> seeds; // in the order of CalibrationSpecimens::seeds
+  Stats ucs, young, poisson, tensile;
+  bool split = true; // every disc split
 };
 
 struct CalibrationRow {
   int iteration = 0;
   double modulus = 0.0, stiffness_ratio = 0.0, tensile_mean = 0.0, shear_mean = 0.0; // inputs
-  double ucs = 0.0, young = 0.0, poisson = 0.0, tensile = 0.0;                       // results
-  double worst_error = 0.0; // largest relative error over the targets
-  bool split = true;        // whether the Brazilian disc split (false: tensile is a lower bound)
+  double ucs = 0.0, young = 0.0, poisson = 0.0, tensile = 0.0; // means over the seeds
+  double ucs_sd = 0.0, young_sd = 0.0, poisson_sd = 0.0, tensile_sd = 0.0;
+  std::vector<SeedResult> seeds;
+  double worst_error = 0.0; // largest relative error of a mean over the targets
+  bool split = true;        // whether every disc split (false: tensile is a lower bound)
 };
 
 struct CalibrationResult {
@@ -55,9 +95,21 @@ MaterialFile with_parameters(const MaterialFile& start, double modulus, double s
 // scale with the means, bond and contact loads restart from the bonded (stress-free) state.
 Model rematerial(const Model& specimen, const Material& from, const Material& to);
 
-CalibrationResult calibrate(const MaterialFile& start, const Model& cylinder, const Model* disc,
-                            const CalibrationSpec& spec,
+// The specimen specs of one seed (as rj-specimen makes them from this material).
+SpecimenSpec calibration_cylinder(const MaterialFile& m, const CalibrationSpecimens& s,
+                                  uint64_t seed);
+SpecimenSpec calibration_disc(const MaterialFile& m, const CalibrationSpecimens& s, uint64_t seed);
+
+// Makes every seed's specimens from the material and tests them (UCS; Brazilian too when
+// disc_size is set), stresses over the nominal dimensions. Seeds in parallel (spec.threads).
+TrialResult test_material(const MaterialFile& m, const CalibrationSpec& spec,
+                          const Progress& progress = {});
+
+CalibrationResult calibrate(const MaterialFile& start, const CalibrationSpec& spec,
                             const std::function<void(const CalibrationRow&)>& on_row = {},
                             const Progress& progress = {});
+
+// The [calibration] record of a result: where it was made, the targets and the best row.
+CalibrationRecord calibration_record(const CalibrationSpec& spec, const CalibrationResult& r);
 
 } // namespace rj
