@@ -1,15 +1,23 @@
 #!/bin/sh
 # Calibrates the seed paper's granite (lab UCS 142.5 MPa, E 48.4 GPa, particle friction 0;
-# Poisson's ratio 0.25 assumed) from samples/granite.ini on a 8 mm x 16 mm cylinder with
-# rmin 0.4 mm (about 7.5 particles across the diameter). Writes into samples/calibration/.
+# Poisson's ratio 0.25 assumed) from samples/granite.ini at the resolution of a joint model:
+# rmin 0.4 mm (samples/run-pipeline.sh) by default, or the rmin given as the first argument
+# (1mm: samples/benchmark-shear.sh). Cylinders 15 particles across (15 (rmin + rmax): 15.96 mm
+# x 31.92 mm at rmin 0.4 mm), 5 seeds per trial, targets matched on their mean. Writes
+# samples/calibration/granite-calibrated.ini (rmin 0.4 mm) or
+# granite-calibrated-rmin<RMIN>.ini, with the table (.txt) and the report (.json).
+# Threads: RJ_THREADS (default 1; the seeds run in parallel, results the same).
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 bin=${RJ_BIN:-$here/../build/bin}
+rmin=${1:-0.4mm}
 out=$here/calibration
 mkdir -p "$out"
+if [ "$rmin" = 0.4mm ]; then name=granite-calibrated; else name=granite-calibrated-rmin$rmin; fi
 start=$(date +%s)
-nice -n 19 "$bin/rj-calibrate" --material "$here/granite.ini" \
+OMP_NUM_THREADS=${RJ_THREADS:-1} nice -n 19 "$bin/rj-calibrate" --material "$here/granite.ini" \
   --target-ucs 142.5MPa --target-young 48.4GPa --target-poisson 0.25 \
-  --tolerance 1% --max-iterations 10 --diameter 8mm --rmin 0.4mm --seed 1 \
-  -o "$out/granite-calibrated.ini" --report "$out/granite-calibration.json" | tee "$out/granite-calibration.txt"
-echo "calibration took $(( $(date +%s) - start )) s" | tee -a "$out/granite-calibration.txt"
+  --tolerance 1% --max-iterations 8 --rmin "$rmin" --ratio 1.66 --seeds 5 --seed 1 \
+  --threads "${RJ_THREADS:-1}" \
+  -o "$out/$name.ini" --report "$out/$name.json" | tee "$out/$name.txt"
+echo "calibration took $(( $(date +%s) - start )) s" | tee -a "$out/$name.txt"

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -26,7 +27,7 @@ namespace fs = std::filesystem;
 
 const std::string sample_material = std::string(RJ_SOURCE_DIR) + "/samples/granite.ini";
 
-// Small cylinders for the suite: 6 mm x 12 mm at rmin 0.4 mm (4.5 particles across, about 320
+// Small cylinders for the suite: 6 mm x 12 mm at rmin 0.4 mm (5.6 particles across, about 320
 // particles), whose genesis and UCS take seconds.
 CalibrationSpecimens tiny_specimens(std::vector<uint64_t> seeds) {
   CalibrationSpecimens s;
@@ -260,7 +261,13 @@ TEST(Calibration, RecoversAKnownMaterialFromAnotherSeedSet) {
   spec.targets.poisson = aim.poisson.mean;
   spec.tolerance = 0.02;
   spec.max_iterations = 8;
-  const CalibrationResult r = calibrate(start, spec);
+  std::printf("targets (seeds 11-13): UCS %.4g Pa (sd %.3g), E %.4g Pa (sd %.3g), nu %.4f\n",
+              aim.ucs.mean, aim.ucs.sd, aim.young.mean, aim.young.sd, aim.poisson.mean);
+  const CalibrationResult r = calibrate(start, spec, [](const CalibrationRow& row) {
+    std::printf("%d: Ec %.4g kappa %.4g sigma_c %.4g | UCS %.4g E %.4g nu %.4f | %.2f%%\n",
+                row.iteration, row.modulus, row.stiffness_ratio, row.tensile_mean, row.ucs,
+                row.young, row.poisson, 100.0 * row.worst_error);
+  });
   ASSERT_FALSE(r.rows.empty());
   EXPECT_TRUE(r.converged) << r.message;
   EXPECT_LE(r.best_row.worst_error, 0.02);

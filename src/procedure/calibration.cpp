@@ -176,7 +176,6 @@ CalibrationResult calibrate(const MaterialFile& start, const CalibrationSpec& sp
   double kappa = start.material.contact.stiffness_ratio;
   double tensile = start.material.bond.tensile_mean;
   double shear = start.material.bond.shear_mean;
-  double prev_kappa = 0.0, prev_poisson = 0.0;
   double prev_rho = 0.0, prev_mix = 0.0; // bond strength ratio and sigma_t / UCS of the last row
   double best_error = 1e300;
   for (int it = 1; it <= spec.max_iterations; ++it) {
@@ -220,21 +219,48 @@ CalibrationResult calibrate(const MaterialFile& start, const CalibrationSpec& sp
       throw std::runtime_error(
           "calibration: the simulated test gave no positive modulus, strength "
           "or Poisson's ratio; the specimen is too small or the start too far off");
-    // E is nearly proportional to Ec = Eb, the UCS to the bond strengths.
-    modulus *= t.young / row.young;
-    // Poisson's ratio rises with kappa, not proportionally: secant on the last two points.
-    double next_kappa = kappa * t.poisson / row.poisson;
-    if (prev_kappa > 0.0 && std::abs(row.poisson - prev_poisson) > 1e-4) {
-      const double slope = (row.poisson - prev_poisson) / (kappa - prev_kappa);
-      if (slope > 0.0) next_kappa = kappa + (t.poisson - row.poisson) / slope;
+    // Every trial packs its specimens anew, and a packing changes with its material at the
+    // grain scale: each row's means scatter about the trend by their standard error, whatever
+    // the step. The steps therefore use levels pooled over the rows near the current kappa
+    // (within 10%, where the ratios below hardly depend on it), which average that scatter
+    // out as the calibration settles:
+    // - E is nearly proportional to Ec = Eb: Ec <- E_target / mean(E / Ec);
+    // - the UCS to the bond strengths' geometric mean sb: sb <- UCS_target / mean(UCS / sb);
+    // - nu rises with kappa about as a power, nu ~ kappa^p: p from a least-squares line in
+    //   logs over every row (1 while kappa has not moved), the level from the pooled rows'
+    //   centroid in logs.
+    std::vector<const CalibrationRow*> pool;
+    for (const CalibrationRow& r : out.rows)
+      if (std::abs(std::log(r.stiffness_ratio / kappa)) <= std::log(1.1)) pool.push_back(&r);
+    double young_ratio = 0.0, ucs_ratio = 0.0, log_kappa = 0.0, log_poisson = 0.0;
+    for (const CalibrationRow* r : pool) {
+      young_ratio += r->young / r->modulus;
+      ucs_ratio += r->ucs / std::sqrt(r->tensile_mean * r->shear_mean);
+      log_kappa += std::log(r->stiffness_ratio);
+      log_poisson += std::log(r->poisson);
     }
+    const double np = static_cast<double>(pool.size());
+    young_ratio /= np, ucs_ratio /= np, log_kappa /= np, log_poisson /= np;
+    modulus = t.young / young_ratio;
+    double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, n = 0.0;
+    for (const CalibrationRow& r : out.rows) {
+      if (!(r.poisson > 0.0)) continue;
+      const double x = std::log(r.stiffness_ratio), y = std::log(r.poisson);
+      sx += x, sy += y, sxx += x * x, sxy += x * y, n += 1.0;
+    }
+    double power = 1.0;
+    const double spread = n * sxx - sx * sx;
+    if (n >= 2.0 && spread > n * n * 1e-6) {
+      const double fit = (n * sxy - sx * sy) / spread;
+      if (fit > 0.05) power = std::min(fit, 2.0);
+    }
+    double next_kappa = std::exp(log_kappa + (std::log(t.poisson) - log_poisson) / power);
     next_kappa = std::clamp(next_kappa, std::max(1.0, 0.5 * kappa), 2.0 * kappa);
-    prev_kappa = kappa, prev_poisson = row.poisson;
     if (next_kappa >= 20.0)
       throw std::runtime_error("calibration: Poisson's ratio " + std::to_string(t.poisson) +
                                " is out of reach (stiffness ratio would exceed 20)");
     kappa = next_kappa;
-    const double ucs_factor = t.ucs / row.ucs;
+    const double ucs_factor = t.ucs / (ucs_ratio * std::sqrt(tensile * shear));
     if (t.tensile) {
       // Scaling both bond strengths by k scales both strengths by k (the bonds' forces do not
       // depend on them): the geometric mean of the two follows the UCS. Their ratio
