@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
         "mean")("seed", po::value<unsigned long>()->default_value(1), "first random seed")(
         "rmin", po::value<std::string>()->default_value("0.4mm"),
         "smallest particle radius (length): calibrate at the resolution the joint model uses")(
-        "ratio", po::value<double>()->default_value(1.66),
+        "ratio", po::value<double>()->default_value(1.66, "1.66"),
         "largest / smallest particle radius (number)")(
         "like", po::value<std::string>(),
         "copy rmin and ratio from this specimen file (.vtp made by rj-specimen), instead of "
@@ -106,9 +106,9 @@ int main(int argc, char** argv) {
         "diameter", po::value<std::string>(),
         "UCS cylinder diameter (length; height 2 D); default: 15 particles across, "
         "15 (rmin + rmax). Fewer than 10 across gives a warning")(
-        "strain-per-step", po::value<double>()->default_value(2.5e-7),
+        "strain-per-step", po::value<double>()->default_value(2.5e-7, "2.5e-7"),
         "UCS platens' axial strain per time step (number; halving it changes the UCS by "
-        "1.4%)")("disc-strain-per-step", po::value<double>()->default_value(1.25e-7),
+        "1.4%)")("disc-strain-per-step", po::value<double>()->default_value(1.25e-7, "1.25e-7"),
                  "Brazilian jaws' closure per time step over the diameter (number; halving it "
                  "changes the granite disc's peak by 2.4%)")(
         "disc-diameter", po::value<std::string>(),
@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
         "Brazilian jaws' radius over the disc's (number; ISRM: 1.5; 0: flat platens)")(
         "jaw-stiffness", po::value<double>()->default_value(1.0),
         "Brazilian jaws' contact stiffness over a particle's (number; below 1: a soft bearing "
-        "strip)")("jaw-zone", po::value<double>()->default_value(0.1),
+        "strip)")("jaw-zone", po::value<double>()->default_value(0.1, "0.1"),
                   "Brazilian: bonds within this depth of either jaw, as a fraction of the "
                   "diameter, do not break (number; 0: all can)")(
         "crack-hold", po::value<int>()->default_value(500),

@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
         "box: X,Y,Z; cylinder: DIAMETER,HEIGHT; disc: DIAMETER,THICKNESS (lengths, e.g. "
         "20mm,40mm)")("rmin", po::value<std::string>()->required(),
                       "smallest particle radius (length)")(
-        "ratio", po::value<double>()->default_value(1.66), "largest / smallest radius")(
+        "ratio", po::value<double>()->default_value(1.66, "1.66"), "largest / smallest radius")(
         "material", po::value<std::string>()->required(),
         "material file (INI)")("seed", po::value<unsigned long>()->default_value(1), "random seed")(
         "porosity", po::value<double>(), "target porosity (default: the material file's)")(
