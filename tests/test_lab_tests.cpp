@@ -12,8 +12,10 @@
 namespace rj {
 namespace {
 
+// The calibrated granite of docs/calibration.md's Brazilian measurements (the one shipped
+// before the recalibration on rebuilt seeds; see the file's heading).
 const std::string calibrated_granite =
-    std::string(RJ_SOURCE_DIR) + "/samples/calibration/granite-calibrated.ini";
+    std::string(RJ_SOURCE_DIR) + "/tests/data/granite-brazilian.ini";
 
 struct Disc {
   Model disc;
