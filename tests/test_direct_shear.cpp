@@ -3,6 +3,7 @@
 // normal stress with the dilation, bonds make the joint stronger until they break.
 #include <gtest/gtest.h>
 
+#include <omp.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -256,6 +257,40 @@ TEST(DirectShear, StopsWithAnInstabilityWhenTheJointLosesItsLoad) {
   EXPECT_GT(s.rows.back().shear_displacement - first, radius);
   EXPECT_LE(s.rows[s.rows.size() - 2].shear_displacement - first, radius);
   EXPECT_NE(s.phase, ShearProgress::Phase::done);
+}
+
+// Breaking teeth, gouge, contacts made and lost, clusters' damping frames found again: the
+// same curve and the same final state bit for bit on one thread and on two.
+TEST(DirectShear, BreakingTeethGiveTheSameRunOnOneAndTwoThreads) {
+  Model start = load_model(test::jointed_box(sawtooth_box()));
+  for (ParallelBond& b : start.bonds) b.tensile_strength *= 0.05, b.shear_strength *= 0.05;
+  DirectShear spec;
+  spec.normal_stress = 10e6;
+  spec.shear_displacement = 2e-4;
+  spec.step_displacement = 2e-4 * 4e-4;
+  spec.rows = 20;
+  spec.ramp_displacement = 5e-5;
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const Result one = shear(start, spec);
+  omp_set_num_threads(2);
+  const Result two = shear(start, spec);
+  omp_set_num_threads(saved);
+  ASSERT_GT(one.model.particles.size() + one.model.interactions.pairs.size(), 4096u); // parallel
+  ASSERT_GT(one.rows.back().gouge_particles, 0);
+  ASSERT_GT(one.summary.cracks_tension + one.summary.cracks_shear, 100);
+  ASSERT_EQ(one.rows.size(), two.rows.size());
+  for (size_t k = 0; k < one.rows.size(); ++k) {
+    EXPECT_EQ(one.rows[k].shear_stress, two.rows[k].shear_stress) << k;
+    EXPECT_EQ(one.rows[k].normal_stress, two.rows[k].normal_stress) << k;
+    EXPECT_EQ(one.rows[k].wall_shear_stress, two.rows[k].wall_shear_stress) << k;
+    EXPECT_EQ(one.rows[k].gouge_particles, two.rows[k].gouge_particles) << k;
+  }
+  ASSERT_EQ(one.model.particles.size(), two.model.particles.size());
+  for (size_t k = 0; k < one.model.particles.size(); ++k) {
+    ASSERT_EQ(one.model.particles.x[k], two.model.particles.x[k]) << k;
+    ASSERT_EQ(one.model.particles.side[k], two.model.particles.side[k]) << k;
+  }
 }
 
 TEST(DirectShear, ResumedRunEqualsTheUninterruptedOne) {

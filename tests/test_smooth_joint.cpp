@@ -198,9 +198,9 @@ std::shared_ptr<const JointSurface> tilted_plane(double h) {
   return std::make_shared<const JointSurface>(plane);
 }
 
-// A grain below the joint loses its only bond: it becomes gouge, on neither side, and its
-// pair with the grain above, a smooth joint until then, is an ordinary contact along the
-// centre line with the particles' friction.
+// A grain below the joint loses its only bond: it becomes gouge. The smooth joint it has with
+// the grain above acts on while they touch; once they have parted, they meet again by an
+// ordinary contact along the centre line, not along the (tilted) joint plane.
 TEST(Gouge, AGrainThatLosesItsLastBondMeetsTheOtherSideByOrdinaryContacts) {
   Material mat = test::stiff_rock();
   mat.smooth_joint = joint_props();
@@ -217,17 +217,28 @@ TEST(Gouge, AGrainThatLosesItsLastBondMeetsTheOtherSideByOrdinaryContacts) {
                                 m.joint->distance(m.particles.x[2])};
   m.auto_timestep = false;
   m.dt = 1e-9;
-  step(m); // the bond is made and stretched
-  for (int k = 0; k < 20 && m.bonds[0].intact(); ++k) step(m);
+  for (int k = 0; k < 20 && (m.bonds.empty() || m.bonds[0].intact()); ++k) step(m);
   ASSERT_FALSE(m.bonds[0].intact());
-  EXPECT_EQ(m.particles.side[0], 0);
   EXPECT_TRUE(m.particles.flags[0] & gouge);
-  EXPECT_EQ(m.particles.side[2], 0); // its only bond was that one: gouge too
+  EXPECT_TRUE(m.particles.flags[2] & gouge); // its only bond was that one too
+  EXPECT_FALSE(m.particles.flags[1] & gouge);
+  step(m);
+  ASSERT_EQ(m.smooth_joints.size(), 1u); // the joint acts on while they touch
+  // Parted beyond the neighbour lists' reach, then brought back to touch.
+  m.particles.v[1].setZero();
+  m.particles.x[1] = m.particles.x[0] + Vec3(0, 0, 4 * r);
+  invalidate_neighbors(m);
+  step(m);
+  EXPECT_TRUE(m.smooth_joints.empty());
+  m.particles.v[0].setZero();
+  m.particles.v[1].setZero();
+  m.particles.x[1] = m.particles.x[0] + Vec3(0.3 * r, 0, 1.8 * r);
+  invalidate_neighbors(m);
   const Vec3 d = m.particles.x[1] - m.particles.x[0]; // where the next step's forces act
   step(m);
   EXPECT_TRUE(m.smooth_joints.empty());
   // The force on the upper grain is the linear contact's, kn times the overlap, along the
-  // centre line (the joint plane is tilted 30 degrees; the centre line is not).
+  // centre line.
   const double overlap = 2 * r - d.norm();
   const double kn = mat.contact.normal_stiffness_from(r, 1.0 / (2 * r));
   const Vec3 f = m.particles.f[1];

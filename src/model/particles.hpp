@@ -10,7 +10,8 @@ namespace rj {
 
 enum ParticleFlag : uint8_t {
   fixed_motion = 1, // velocity and spin prescribed, not integrated
-  gouge = 2,        // lost its last bond during the run: a free grain, on neither side
+  gouge = 2,        // lost its last bond during the run: a free grain, meeting every particle
+                    // it touches from then on by ordinary contacts
 };
 
 struct Particles {
@@ -28,7 +29,7 @@ struct Particles {
   std::vector<double> inertia; // inertial moment of inertia (kg m2)
   std::vector<uint32_t> id;    // stable identity; indices change when particles are reordered
   std::vector<uint8_t> flags;
-  std::vector<int8_t> side; // side of the joint: -1 below, +1 above, 0 none (or gouge)
+  std::vector<int8_t> side; // side of the joint: -1 below, +1 above, 0 none
   // Distance from the joint surface when the joint was inserted (m, >= 0).
   std::vector<double> joint_distance;
 

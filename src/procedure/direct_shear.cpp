@@ -177,8 +177,11 @@ ShearRow read_stresses(const Model& m, const ShearProgress& s) {
   const Particles& p = m.particles;
   for (const SmoothJoint& j : m.smooth_joints) {
     if (j.state == JointState::open) continue;
+    // On the upper block's grains; a gouge grain passes its load on through its contacts.
+    const uint32_t up = p.side[j.j] > 0 ? j.j : j.i;
+    if (p.flags[up] & gouge) continue;
     const Vec3 on_j = j.normal_force * j.normal + j.shear_force;
-    across += p.side[j.j] > 0 ? on_j : Vec3(-on_j);
+    across += up == j.j ? on_j : Vec3(-on_j);
   }
   r.shear_stress = -across.x() / area;
   r.normal_stress = across.z() / area;

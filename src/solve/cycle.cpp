@@ -70,8 +70,7 @@ public:
         broken_(static_cast<size_t>(omp_get_max_threads())),
         broken_joints_(static_cast<size_t>(omp_get_max_threads())) {}
 
-  // Returns whether a particle became gouge (its pairs must be listed anew).
-  bool run() {
+  void run() {
     const size_t n = p_.size();
     if (frames_) cluster_velocities();
     const size_t blocks = in_.block_begin.size() - 1;
@@ -106,7 +105,7 @@ public:
       for (size_t a = 0; a < n; a += chunk) integrate(a, std::min(n, a + chunk));
     }
     finish();
-    return free_fragments();
+    free_fragments();
   }
 
 private:
@@ -161,10 +160,10 @@ private:
         broken_[tid].push_back(
             {static_cast<uint32_t>(pair.bond), k.point_from_i(p_.x[i]), k.normal});
     }
-    if (!bond && ((p_.flags[i] | p_.flags[j]) & gouge)) {
-      if (p_.side[i] > 0)
+    if (!bond && ((p_.flags[i] ^ p_.flags[j]) & gouge)) { // one gouge grain, one not
+      if (p_.side[i] > 0 && !(p_.flags[i] & gouge))
         gouge_load -= force;
-      else if (p_.side[j] > 0)
+      else if (p_.side[j] > 0 && !(p_.flags[j] & gouge))
         gouge_load += force;
     }
     p_.f[j] += force;
@@ -334,10 +333,12 @@ private:
   }
 
   // A particle of a jointed specimen that has just lost its last bond (parallel bond or bonded
-  // smooth joint) no longer carries a piece of the joint's wall: it becomes gouge, on neither
-  // side, so its pairs are ordinary contacts with friction and it is damped like any free
-  // particle. A fragment of several grains still bonded together keeps its side.
-  bool free_fragments() {
+  // smooth joint) becomes gouge: every contact it makes from then on is an ordinary contact
+  // with friction, and having no bonds it is damped in the absolute frame. The smooth joints
+  // it has act on until its spheres part: a smooth joint lets the spheres of the two sides
+  // overlap deeply as they slide past each other, and as contacts those overlaps would blow
+  // the grains apart. A fragment of several grains still bonded together stays a wall.
+  void free_fragments() {
     std::vector<uint32_t> candidates;
     auto ends_of = [&](const std::vector<std::vector<BrokenBond>>& per_thread, bool joint) {
       for (const auto& list : per_thread)
@@ -345,12 +346,12 @@ private:
           const uint32_t i = joint ? m_.smooth_joints[b.bond].i : m_.bonds[b.bond].i;
           const uint32_t j = joint ? m_.smooth_joints[b.bond].j : m_.bonds[b.bond].j;
           for (uint32_t k : {i, j})
-            if (p_.side[k] != 0) candidates.push_back(k);
+            if (p_.side[k] != 0 && !(p_.flags[k] & gouge)) candidates.push_back(k);
         }
     };
     ends_of(broken_, false);
     ends_of(broken_joints_, true);
-    if (candidates.empty()) return false;
+    if (candidates.empty()) return;
     std::sort(candidates.begin(), candidates.end());
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
     std::vector<bool> bonded(candidates.size(), false);
@@ -368,14 +369,8 @@ private:
         mark(sj.i);
         mark(sj.j);
       }
-    bool freed = false;
-    for (size_t c = 0; c < candidates.size(); ++c) {
-      if (bonded[c]) continue;
-      p_.side[candidates[c]] = 0;
-      p_.flags[candidates[c]] |= gouge;
-      freed = true;
-    }
-    return freed;
+    for (size_t c = 0; c < candidates.size(); ++c)
+      if (!bonded[c]) p_.flags[candidates[c]] |= gouge;
   }
 
   // ends(index) gives the broken link's particles, mode and whether it lies on the joint.
@@ -418,9 +413,7 @@ private:
 
 void step(Model& m) {
   update_neighbors(m);
-  // New gouge: its smooth joints become contacts at once, and a state saved after this step
-  // holds the lists it was computed with.
-  if (Stepper(m).run()) rebuild_neighbors(m, true);
+  Stepper(m).run();
 }
 
 void cycle(Model& m, int64_t n) {

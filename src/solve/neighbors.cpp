@@ -98,9 +98,9 @@ void add_dilated_joint_pairs(const Model& m, std::vector<IndexPair>& near) {
 }
 
 // Every pair across the joint becomes a smooth joint: the one it already was (found by the
-// particles' ids), or a new one with the surface's normal there, its forces starting from
-// zero. Unbonded joints that are no longer neighbours are forgotten; the list stays in the
-// order of the particles' ids, so it does not depend on how particles were numbered.
+// particles' ids), or, unless one is gouge, a new one with the surface's normal there, its
+// forces starting from zero. Unbonded joints that are no longer neighbours are forgotten; the list
+// stays in the order of the particles' ids, so it does not depend on how particles were numbered.
 void assign_smooth_joints(Model& m, std::vector<Pair>& pairs) {
   const Particles& p = m.particles;
   std::vector<std::pair<uint64_t, uint32_t>> known(m.smooth_joints.size());
@@ -125,6 +125,8 @@ void assign_smooth_joints(Model& m, std::vector<Pair>& pairs) {
       found.push_back({key, q, m.smooth_joints[it->second]});
       continue;
     }
+    // A gouge grain meets the other side by ordinary contacts (solve/cycle.cpp).
+    if ((p.flags[pair.i] | p.flags[pair.j]) & gouge) continue;
     if (!m.joint)
       throw std::runtime_error(
           "particles lie on both sides of a joint, but the model has no joint surface");
