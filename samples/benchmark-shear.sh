@@ -3,7 +3,8 @@
 # default (quasi-static) velocity: the speed figure of the direct shear.
 # Usage: samples/benchmark-shear.sh [OUT_DIR] [RUNS]   (default out/benchmark-shear, 3 runs)
 # The specimen (110 x 55 x 55 mm, the size of a lab shear box, rmin 1 mm, a 15 deg saw-tooth of
-# 20 mm wavelength at mid-height) is made once and kept. Each run's wall time comes from
+# 20 mm wavelength at mid-height) is made once and kept, of the granite calibrated at its rmin
+# (samples/calibration/granite-calibrated-rmin1mm.ini). Each run's wall time comes from
 # /usr/bin/time -v; the median is printed at the end. Run it on a quiet machine: the figure is
 # the wall time.
 set -euo pipefail
@@ -19,7 +20,7 @@ if [ ! -f "$out/specimen.vtp" ]; then
   $bin/rj-import --synthetic sawtooth --angle 15deg --wavelength 20mm --size 120mm,60mm \
     --resolution 1mm -o "$out/sawtooth.vtp" --report "$out/sawtooth.json"
   $bin/rj-specimen --shape box --size 110mm,55mm,55mm --rmin 1mm --seed 1 \
-    --material samples/calibration/granite-calibrated.ini --joint "$out/sawtooth.vtp" \
+    --material samples/calibration/granite-calibrated-rmin1mm.ini --joint "$out/sawtooth.vtp" \
     -o "$out/specimen.vtp" --summary "$out/specimen.json"
 fi
 grep -o '"particles": [0-9]*' "$out/specimen.json"
