@@ -241,7 +241,7 @@ TEST(Calibration, SeedResultsDoNotDependOnTheThreadCount) {
 }
 
 // The targets are a known material's means on seeds 11-13; the calibration starts from the
-// sample granite, 30% softer and 25% stronger in its bonds, on seeds 1-3, rebuilding the
+// sample granite (23% softer, kappa 1.5x lower, bonds 25% stronger) on seeds 1-3, rebuilding the
 // specimens of every trial. It meets the targets on its own seeds' mean and finds the known
 // micro-properties back within the scatter between seed sets.
 TEST(Calibration, RecoversAKnownMaterialFromAnotherSeedSet) {
