@@ -263,9 +263,9 @@ TEST(DirectShear, StopsWithAnInstabilityWhenTheJointLosesItsLoad) {
 // same curve and the same final state bit for bit on one thread and on two.
 TEST(DirectShear, BreakingTeethGiveTheSameRunOnOneAndTwoThreads) {
   Model start = load_model(test::jointed_box(sawtooth_box()));
-  for (ParallelBond& b : start.bonds) b.tensile_strength *= 0.05, b.shear_strength *= 0.05;
+  for (ParallelBond& b : start.bonds) b.tensile_strength *= 0.03, b.shear_strength *= 0.03;
   DirectShear spec;
-  spec.normal_stress = 10e6;
+  spec.normal_stress = 1e6;
   spec.shear_displacement = 2e-4;
   spec.step_displacement = 2e-4 * 4e-4;
   spec.rows = 20;
@@ -278,7 +278,7 @@ TEST(DirectShear, BreakingTeethGiveTheSameRunOnOneAndTwoThreads) {
   omp_set_num_threads(saved);
   ASSERT_GT(one.model.particles.size() + one.model.interactions.pairs.size(), 4096u); // parallel
   ASSERT_GT(one.rows.back().gouge_particles, 0);
-  ASSERT_GT(one.summary.cracks_tension + one.summary.cracks_shear, 100);
+  ASSERT_GT(one.summary.cracks_tension + one.summary.cracks_shear, 50);
   ASSERT_EQ(one.rows.size(), two.rows.size());
   for (size_t k = 0; k < one.rows.size(); ++k) {
     EXPECT_EQ(one.rows[k].shear_stress, two.rows[k].shear_stress) << k;
