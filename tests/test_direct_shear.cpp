@@ -156,6 +156,7 @@ TEST(DirectShear, BreakableTeethAtHighNormalStressFallBelowPattonAndCrackOnTheFa
       "peak_over_patton",
       std::to_string(summary.peak_shear_stress / (summary.peak_normal_stress * std::tan(phi + i))));
   EXPECT_LT(summary.peak_shear_stress, 0.99 * summary.peak_normal_stress * std::tan(phi + i));
+  EXPECT_GT(summary.gouge_particles, 0); // the broken-off grains are gouge
   double peak_time = 0.0, peak = -INFINITY;
   for (const ShearRow& row : s.rows)
     if (row.shear_stress > peak) peak = row.shear_stress, peak_time = s.shear_start_time + row.time;

@@ -366,6 +366,7 @@ ShearSummary summarize_shear(const std::vector<ShearRow>& rows, const DirectShea
   out.cracks_shear = last.cracks_shear;
   out.cracks_on_joint = last.cracks_on_joint;
   out.cracks_off_joint = last.cracks_tension + last.cracks_shear - last.cracks_on_joint;
+  out.gouge_particles = last.gouge_particles;
   return out;
 }
 

@@ -116,6 +116,7 @@ struct ShearSummary {
   double peak_dilation_angle = 0.0;       // deg: steepest dn/ds slope
   double final_normal_displacement = 0.0; // m
   int64_t cracks_tension = 0, cracks_shear = 0, cracks_on_joint = 0, cracks_off_joint = 0;
+  int64_t gouge_particles = 0; // at the end
 };
 
 // The figures of a finished curve. The dilation slope is a least-squares fit over a window

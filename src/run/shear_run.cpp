@@ -208,6 +208,7 @@ json summary_json(const ShearSummary& s, const ShearRunOptions& o, const ShearPr
             {"shear", s.cracks_shear},
             {"on_joint", s.cracks_on_joint},
             {"off_joint", s.cracks_off_joint}}},
+          {"gouge_particles", s.gouge_particles},
           {"specimen", fs::absolute(o.specimen).string()},
           {"joint_area_m2", joint_area},
           {"box_length_m", p.lower_length},
@@ -235,6 +236,7 @@ ShearSummary summary_from(const json& j, const fs::path& file) {
     s.cracks_shear = c.at("shear").get<int64_t>();
     s.cracks_on_joint = c.at("on_joint").get<int64_t>();
     s.cracks_off_joint = c.at("off_joint").get<int64_t>();
+    s.gouge_particles = j.value("gouge_particles", int64_t{0}); // absent before run format 2
     return s;
   } catch (const std::exception& e) {
     throw std::runtime_error(file.string() + ": corrupt summary (" + e.what() + ")");
