@@ -75,6 +75,7 @@ TEST(DirectShear, SawToothFollowsPattonAndDilatesAtItsAngle) {
   spec.rows = 100;
   const Result r = shear(std::move(m), spec);
   const double patton = std::tan(phi + i);
+  double joint_tau = 0, joint_sigma = 0, wall_tau = 0, platen_sigma = 0;
   // Unbreakable teeth: once the upper block rides up the faces (after a tenth of the shear),
   // tau/sigma_n stays on Patton's line. (The first few micrometres, while the faces that
   // face away still touch and the platen starts to rise, overshoot it: see docs/joint.md.)
@@ -84,12 +85,21 @@ TEST(DirectShear, SawToothFollowsPattonAndDilatesAtItsAngle) {
     if (row.shear_displacement < 0.1 * spec.shear_displacement) continue;
     EXPECT_NEAR(row.shear_stress / row.normal_stress, patton, 0.03 * patton)
         << "at ds " << row.shear_displacement;
+    joint_tau += row.shear_stress, joint_sigma += row.normal_stress;
+    wall_tau += row.wall_shear_stress, platen_sigma += row.platen_normal_stress;
     sum += row.shear_stress / row.normal_stress;
     ++n;
   }
   ASSERT_GT(n, 10);
   EXPECT_NEAR(sum / n, patton, 0.03 * patton);
   EXPECT_NEAR(r.summary.peak_dilation_angle, 15.0, 1.0);
+  // The box's walls and the platen, an instrument the joint's law does not set, read the same
+  // stresses over the mobilised shear within 2%. (Row by row the joint's sigma_n swings about
+  // 5% as the block bounces on the teeth, while the platen's holds.)
+  RecordProperty("wall_over_joint_tau", std::to_string(wall_tau / joint_tau));
+  RecordProperty("platen_over_joint_sigma", std::to_string(platen_sigma / joint_sigma));
+  EXPECT_NEAR(wall_tau, joint_tau, 0.02 * joint_tau);
+  EXPECT_NEAR(platen_sigma, joint_sigma, 0.02 * joint_sigma);
 }
 
 // Quasi-static at the default velocity (5e-5 Rmin per step): the peak, which for unbreakable
