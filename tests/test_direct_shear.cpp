@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <unordered_map>
 
@@ -316,6 +317,7 @@ TEST(DirectShear, ResumedRunEqualsTheUninterruptedOne) {
   o.test.rows = 20;
   o.test.ramp_displacement = 2e-5;
   o.frames = 2;
+  o.energy = true;
   const ShearOutcome whole = run_shear(o, base / "whole");
   ASSERT_TRUE(whole.finished);
   const ShearOutcome first = run_shear(o, base / "parts", {}, 3500); // stops mid-shear
@@ -329,6 +331,15 @@ TEST(DirectShear, ResumedRunEqualsTheUninterruptedOne) {
   ASSERT_EQ(a.particles.size(), b.particles.size());
   for (size_t k = 0; k < a.particles.size(); ++k) ASSERT_EQ(a.particles.x[k], b.particles.x[k]);
   EXPECT_EQ(a.step, b.step);
+  // The energy budget goes through the checkpoint: the same to the last digit, and closed.
+  const auto energy_of = [](const fs::path& summary) {
+    return nlohmann::json::parse(read_file(summary)).at("energy");
+  };
+  const nlohmann::json ea = energy_of(base / "whole" / "summary.json"),
+                       eb = energy_of(base / "parts" / "summary.json");
+  EXPECT_EQ(ea, eb);
+  EXPECT_GT(ea.at("boundary_work_j").get<double>(), 0.0);
+  EXPECT_LT(std::abs(ea.at("relative_imbalance").get<double>()), 0.02);
   EXPECT_FALSE(fs::exists(base / "parts" / "checkpoint.vtp"));
   EXPECT_TRUE(fs::exists(base / "parts" / "frames.pvd"));
   fs::remove_all(base);

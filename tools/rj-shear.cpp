@@ -28,11 +28,16 @@ int main(int argc, char** argv) {
         "shear displacement over which the upper half speeds up smoothly to the velocity "
         "(length); default: half the mean particle radius")(
         "gap", po::value<std::string>(),
-        "gap between the box halves beyond the joint's height range (length); default: the mean "
-        "particle radius")("rows", po::value<int>()->default_value(400),
+        "gap between the box halves beyond the joint's height range (length); default: 2.5 x the "
+        "largest particle radius, so that no grain of one block reaches the rims of the other "
+        "half's walls")("rows", po::value<int>()->default_value(400),
                            "rows of curve.csv over the shear")(
         "frames", po::value<int>()->default_value(0),
         "ParaView frames over the shear (frames/*.vtp and frames.pvd), besides the first")(
+        "energy",
+        "keep the energy budget (a few percent slower): summary.json's \"energy\" gives the "
+        "walls' work since the test began and where it went, stored, dissipated by friction, "
+        "by bonds breaking and by damping (J)")(
         "checkpoint-every", po::value<long>()->default_value(0),
         "time steps between checkpoints that --resume continues from (0: none)")(
         "stop-after", po::value<long>()->default_value(0),
@@ -87,6 +92,7 @@ int main(int argc, char** argv) {
       o.test.rows = vm["rows"].as<int>();
       o.frames = vm["frames"].as<int>();
       o.checkpoint_every = vm["checkpoint-every"].as<long>();
+      o.energy = vm.count("energy") > 0;
       if (vm.count("velocity") && !(o.test.velocity > 0.0))
         throw std::invalid_argument("--velocity must be positive");
       if (vm.count("start-up") && !(o.test.ramp_displacement > 0.0))

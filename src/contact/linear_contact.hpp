@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "contact/energy.hpp"
 #include "contact/kinematics.hpp"
 
 namespace rj {
@@ -30,7 +31,9 @@ struct LinearContact {
 
   // Advances the contact by one step and returns the force on body j (body i gets its
   // opposite). A contact that does not overlap carries nothing and forgets its history.
-  Vec3 update(const ContactKinematics& k, double kn, double ks, double friction, double dt) {
+  // With e, adds what the step did to the energy.
+  Vec3 update(const ContactKinematics& k, double kn, double ks, double friction, double dt,
+              ContactEnergy* e = nullptr) {
     const double overlap = k.overlap();
     if (overlap <= 0.0) {
       shear_force.setZero();
@@ -43,8 +46,10 @@ struct LinearContact {
     if (limit <= 0.0) {
       shear_force.setZero(); // frictionless (the paper's calibration): nothing to scale
     } else if (fs2 > limit * limit) {
+      if (e) e->slip += limit * (std::sqrt(fs2) - limit) / ks;
       shear_force *= limit / std::sqrt(fs2);
     }
+    if (e) e->strain += 0.5 * kn * overlap * overlap + spring_energy(shear_force.squaredNorm(), ks);
     return fn * k.normal + shear_force;
   }
 };

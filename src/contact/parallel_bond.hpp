@@ -12,18 +12,19 @@
 #include <numbers>
 
 #include "contact/crack.hpp"
+#include "contact/energy.hpp"
 #include "contact/kinematics.hpp"
 
 namespace rj {
 
 struct ParallelBondProperties {
-  double radius_multiplier = 1.0; // lambda
-  double modulus = 0.0;           // Eb (Pa)
-  double stiffness_ratio = 1.0;   // kappab = knb/ksb
+  double radius_multiplier = 1.0;               // lambda
+  double modulus = 0.0;                         // Eb (Pa)
+  double stiffness_ratio = 1.0;                 // kappab = knb/ksb
   double tensile_mean = 0.0, tensile_std = 0.0; // sigma_c (Pa)
   double shear_mean = 0.0, shear_std = 0.0;     // tau_c, or the cohesion c when coulomb (Pa)
-  bool coulomb = false;          // shear strength c - sigma tan(phi) instead of tau_c
-  double friction_angle = 0.0;   // phi (rad), with coulomb
+  bool coulomb = false;        // shear strength c - sigma tan(phi) instead of tau_c
+  double friction_angle = 0.0; // phi (rad), with coulomb
 };
 
 // Section and stiffness of one bond, derived from its particles' radii.
@@ -45,13 +46,13 @@ struct BondSection {
 };
 
 struct ParallelBond {
-  uint32_t i = 0, j = 0;           // particle indices (reordered with the particles)
-  double normal_force = 0.0;       // N, tension positive
-  double twist_moment = 0.0;       // N m, about the normal, on j
-  Vec3 shear_force = Vec3::Zero(); // N, on j
+  uint32_t i = 0, j = 0;              // particle indices (reordered with the particles)
+  double normal_force = 0.0;          // N, tension positive
+  double twist_moment = 0.0;          // N m, about the normal, on j
+  Vec3 shear_force = Vec3::Zero();    // N, on j
   Vec3 bending_moment = Vec3::Zero(); // N m, on j
-  double tensile_strength = 0.0;   // Pa, drawn for this bond
-  double shear_strength = 0.0;     // Pa (tau_c, or cohesion c when coulomb)
+  double tensile_strength = 0.0;      // Pa, drawn for this bond
+  double shear_strength = 0.0;        // Pa (tau_c, or cohesion c when coulomb)
   CrackMode broken = CrackMode::none;
 
   bool intact() const { return broken == CrackMode::none; }
@@ -80,10 +81,20 @@ struct ParallelBond {
     return CrackMode::none;
   }
 
+  // Strain energy of the cement: Fn^2/(2 knb Ab) + |Fs|^2/(2 ksb Ab) + Mt^2/(2 ksb Jb)
+  // + |Mb|^2/(2 knb Ib).
+  double strain_energy(const BondSection& s) const {
+    return spring_energy(normal_force * normal_force, s.kn * s.area) +
+           spring_energy(shear_force.squaredNorm(), s.ks * s.area) +
+           spring_energy(twist_moment * twist_moment, s.ks * s.polar) +
+           spring_energy(bending_moment.squaredNorm(), s.kn * s.inertia);
+  }
+
   // Advances the bond by one step. When it breaks, its forces vanish, broken names the mode,
-  // and the returned load is zero.
+  // and the returned load is zero. With e, adds the cement's strain energy after the step,
+  // or, when it broke, the energy it held, to e.
   Load update(const ContactKinematics& k, const BondSection& s, const ParallelBondProperties& p,
-              double dt) {
+              double dt, ContactEnergy* e = nullptr) {
     shear_force = k.rotate_with_plane(shear_force);
     bending_moment = k.rotate_with_plane(bending_moment);
     normal_force += s.kn * s.area * k.normal_increment(dt);
@@ -93,7 +104,9 @@ struct ParallelBond {
     twist_moment -= s.ks * s.polar * dtheta_t;
     bending_moment -= s.kn * s.inertia * (dtheta - dtheta_t * k.normal);
 
-    if (const CrackMode mode = failure(p, s); mode != CrackMode::none) break_as(mode);
+    const CrackMode mode = failure(p, s);
+    if (e) (mode == CrackMode::none ? e->strain : e->breakage) += strain_energy(s);
+    if (mode != CrackMode::none) break_as(mode);
     if (!intact()) return {Vec3::Zero(), Vec3::Zero()};
     return {-normal_force * k.normal + shear_force, twist_moment * k.normal + bending_moment};
   }

@@ -10,11 +10,13 @@
 // persists through contacts made and lost. Bonded: carries tension, no dilation; breaks in
 // tension when -Fn/A >= sigma_c, in shear when |Fs|/A >= c + (Fn/A) mu, and is unbonded from
 // then on. No moment is carried: the force acts through the centres.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <utility>
 
 #include "contact/crack.hpp"
+#include "contact/energy.hpp"
 #include "model/vec.hpp"
 
 namespace rj {
@@ -41,8 +43,15 @@ struct SmoothJoint {
   double normal_force = 0.0;       // N, compression positive
   Vec3 shear_force = Vec3::Zero(); // N, on j, in the joint plane
   double dilation = 0.0;           // m: opening that psi adds, tan(psi) x the walls' slide
-  double tensile_strength = 0.0;   // Pa, while bonded
-  double shear_strength = 0.0;     // Pa (cohesion), while bonded
+  double overlap = 0.0;            // m: normal overlap of the walls at the last update
+  // m: a gouge grain's joint acts on the spheres' overlap beyond this depth (solve/cycle.cpp);
+  // < 0 until one of its grains is gouge
+  double gouge_offset = -1.0;
+  // N, on j: the push along the centre line while the area ramps (the solver's, from the
+  // energy the ramp adds; recomputed every step, not saved)
+  Vec3 edge_force = Vec3::Zero();
+  double tensile_strength = 0.0; // Pa, while bonded
+  double shear_strength = 0.0;   // Pa (cohesion), while bonded
   bool bonded = false;
   CrackMode broken = CrackMode::none; // how its bond broke, if it had one
   JointState state = JointState::open;
@@ -62,22 +71,29 @@ struct SmoothJoint {
   // pressed together), shear the displacement increment of j relative to i in the joint plane
   // (m), area the contact area (m2); the dilation is set beforehand. Returns the force on j
   // (i gets the opposite).
-  Vec3 update(double overlap, const Vec3& shear, double area, const SmoothJointProperties& p) {
+  // With e, adds the joint's strain energy after the step to e; a bond that breaks adds
+  // what its springs held beyond what the unbonded joint goes on holding.
+  Vec3 update(double overlap, const Vec3& shear, double area, const SmoothJointProperties& p,
+              ContactEnergy* e = nullptr) {
     const double kn = p.normal_stiffness * area, ks = p.shear_stiffness * area;
     const Vec3 trial = shear_force - ks * shear;
+    double bonded_energy = 0.0; // held by a bond that breaks this step
     if (bonded) {
       normal_force = kn * overlap;
       shear_force = trial;
       const CrackMode mode = failure(area, p.friction);
       if (mode == CrackMode::none) {
         state = JointState::bonded;
+        if (e) e->strain += strain_energy(kn, ks);
         return normal_force * normal + shear_force;
       }
       bonded = false; // and from this step on the unbonded rules hold
       broken = mode;
+      bonded_energy = strain_energy(kn, ks);
     }
     const double fn = kn * (overlap + dilation);
     if (fn <= 0.0) {
+      if (e) e->breakage += bonded_energy;
       separate();
       return Vec3::Zero();
     }
@@ -85,13 +101,26 @@ struct SmoothJoint {
     const double limit = p.friction * fn;
     const double fs = shear_force.norm();
     if (fs > limit) {
+      // Slip, except in the step a bond breaks: what the cap takes off then is the bond's.
+      if (e && bonded_energy == 0.0) e->slip += limit * (fs - limit) / ks;
       shear_force *= fs > 0.0 ? limit / fs : 0.0;
       state = JointState::sliding;
     } else {
       state = JointState::sticking;
     }
     normal_force = fn;
+    if (e) {
+      const double held = strain_energy(kn, ks);
+      e->strain += held;
+      if (bonded_energy > 0.0) e->breakage += std::max(0.0, bonded_energy - held);
+    }
     return normal_force * normal + shear_force;
+  }
+
+  // Strain energy of the joint's springs of stiffness kn and ks (N/m).
+  double strain_energy(double kn, double ks) const {
+    return spring_energy(normal_force * normal_force, kn) +
+           spring_energy(shear_force.squaredNorm(), ks);
   }
 
   // The mode in which the bonded state breaks, or none.
@@ -106,6 +135,7 @@ struct SmoothJoint {
   void separate() {
     normal_force = 0.0;
     shear_force.setZero();
+    edge_force.setZero();
     state = JointState::open;
   }
 

@@ -178,6 +178,12 @@ vtk::PolyData model_to_polydata(const Model& m) {
   w.field("seed", std::vector<uint64_t>{m.seed});
   w.field("gravity_m_per_s2", std::vector<double>{m.gravity.x(), m.gravity.y(), m.gravity.z()}, 3);
   w.field("material", material_values(m.material));
+  if (m.energy.on) {
+    const EnergyLedger& e = m.energy;
+    w.field("energy_J", std::vector<double>{e.started ? 1.0 : 0.0, e.boundary_work, e.friction,
+                                            e.bond_breakage, e.damping, e.kinetic, e.strain,
+                                            e.kinetic_start, e.strain_start});
+  }
 
   // Walls.
   const size_t nw = m.walls.size();
@@ -251,7 +257,7 @@ vtk::PolyData model_to_polydata(const Model& m) {
   // Smooth joints, and the joint surface they take their normals from.
   const size_t nj = m.smooth_joints.size();
   std::vector<int64_t> jends(2 * nj);
-  std::vector<double> jfn(nj), jdil(nj), jst(nj), jss(nj);
+  std::vector<double> jfn(nj), jdil(nj), jst(nj), jss(nj), jov(nj), jgo(nj);
   std::vector<Vec3> jnormal(nj), jfs(nj);
   std::vector<uint8_t> jbonded(nj), jbroken(nj), jstate(nj);
   for (size_t k = 0; k < nj; ++k) {
@@ -259,6 +265,7 @@ vtk::PolyData model_to_polydata(const Model& m) {
     jends[2 * k] = sj.i, jends[2 * k + 1] = sj.j;
     jnormal[k] = sj.normal, jfn[k] = sj.normal_force, jfs[k] = sj.shear_force;
     jdil[k] = sj.dilation, jst[k] = sj.tensile_strength, jss[k] = sj.shear_strength;
+    jov[k] = sj.overlap, jgo[k] = sj.gouge_offset;
     jbonded[k] = sj.bonded ? 1 : 0;
     jbroken[k] = static_cast<uint8_t>(sj.broken);
     jstate[k] = static_cast<uint8_t>(sj.state);
@@ -268,6 +275,8 @@ vtk::PolyData model_to_polydata(const Model& m) {
   w.field("smooth_joint_normal_force_N", jfn);
   w.field_vec3("smooth_joint_shear_force_N", jfs);
   w.field("smooth_joint_dilation_m", jdil);
+  w.field("smooth_joint_overlap_m", jov);
+  w.field("smooth_joint_gouge_offset_m", jgo);
   w.field("smooth_joint_tensile_strength_Pa", jst);
   w.field("smooth_joint_shear_strength_Pa", jss);
   w.field("smooth_joint_bonded", jbonded);
@@ -383,6 +392,15 @@ Model model_from_polydata(const vtk::PolyData& d, const std::string& what) {
   // now come from the bond clusters, so those are ignored.
   m.material =
       material_from(r.field<double>("material", r.field_tuples("material") >= 20 ? 20 : 14));
+  // The energy budget, when the run that wrote the file kept one.
+  if (d.find_field_array("energy_J")) {
+    const auto& e = r.field<double>("energy_J", 9);
+    EnergyLedger& l = m.energy;
+    l.on = true;
+    l.started = e[0] != 0.0;
+    l.boundary_work = e[1], l.friction = e[2], l.bond_breakage = e[3], l.damping = e[4];
+    l.kinetic = e[5], l.strain = e[6], l.kinetic_start = e[7], l.strain_start = e[8];
+  }
 
   const auto& names = d.field_array("wall_names").as<uint8_t>();
   std::vector<std::string> wall_names;
@@ -469,6 +487,13 @@ Model model_from_polydata(const vtk::PolyData& d, const std::string& what) {
     const auto& jbonded = r.field<uint8_t>("smooth_joint_bonded", nj);
     const auto& jbroken = r.field<uint8_t>("smooth_joint_broken_mode", nj);
     const auto& jstate = r.field<uint8_t>("smooth_joint_state", nj);
+    // Older files have no overlaps: the next step measures them, except a gouge grain's.
+    const std::vector<double>* jov = d.find_field_array("smooth_joint_overlap_m")
+                                         ? &r.field<double>("smooth_joint_overlap_m", nj)
+                                         : nullptr;
+    const std::vector<double>* jgo = d.find_field_array("smooth_joint_gouge_offset_m")
+                                         ? &r.field<double>("smooth_joint_gouge_offset_m", nj)
+                                         : nullptr;
     m.smooth_joints.resize(nj);
     for (size_t k = 0; k < nj; ++k) {
       SmoothJoint& sj = m.smooth_joints[k];
@@ -482,6 +507,8 @@ Model model_from_polydata(const vtk::PolyData& d, const std::string& what) {
       sj.i = static_cast<uint32_t>(jends[2 * k]), sj.j = static_cast<uint32_t>(jends[2 * k + 1]);
       sj.normal = jnormal[k], sj.normal_force = jfn[k], sj.shear_force = jfs[k];
       sj.dilation = jdil[k], sj.tensile_strength = jst[k], sj.shear_strength = jss[k];
+      if (jov) sj.overlap = (*jov)[k];
+      if (jgo) sj.gouge_offset = (*jgo)[k];
       sj.bonded = jbonded[k] != 0;
       sj.broken = static_cast<CrackMode>(jbroken[k]);
       sj.state = static_cast<JointState>(jstate[k]);

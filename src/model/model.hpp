@@ -8,6 +8,7 @@
 #include "contact/linear_contact.hpp"
 #include "contact/parallel_bond.hpp"
 #include "contact/smooth_joint.hpp"
+#include "model/energy_ledger.hpp"
 #include "model/material.hpp"
 #include "model/particles.hpp"
 #include "model/wall.hpp"
@@ -89,6 +90,8 @@ struct Model {
   // Forces of gouge grains on the particles above the joint in the last step (N; derived,
   // not saved): with the smooth joints' forces, the load across the joint.
   Vec3 gouge_load_on_upper = Vec3::Zero();
+
+  EnergyLedger energy; // kept by the solver while energy.on
 
   double time = 0.0; // s
   int64_t step = 0;

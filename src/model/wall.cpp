@@ -1,5 +1,6 @@
 #include "model/wall.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rj {
@@ -24,6 +25,19 @@ Vec3 Wall::normal_at(const Vec3& p) const {
   const Vec3 d = from_axis(*this, p);
   const double n = d.norm();
   return n > 0.0 ? Vec3(-d / n) : normal;
+}
+
+Wall::Touch Wall::touch(const Vec3& p) const {
+  if (curved() || !finite) return {normal_at(p), distance(p), covers(p)};
+  const Vec3 d = p - point;
+  const Vec3 v = axis_v();
+  const double a = d.dot(axis_u), b = d.dot(v);
+  const double ca = std::clamp(a, -half_u, half_u), cb = std::clamp(b, -half_v, half_v);
+  if (ca == a && cb == b) return {normal, d.dot(normal), true};
+  const Vec3 from_rim = d - ca * axis_u - cb * v; // from the rim's nearest point to p
+  const double r = from_rim.norm();
+  if (!(r > 0.0)) return {normal, 0.0, true};
+  return {from_rim / r, r, true};
 }
 
 bool Wall::covers(const Vec3& p, double margin) const {

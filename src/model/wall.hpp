@@ -62,6 +62,17 @@ struct Wall {
   // Whether the projection of p on the surface lies within the rectangle, or within the
   // jaw's arc (always for planes). The margin is a length on the surface.
   bool covers(const Vec3& p, double margin = 0.0) const;
+  // Where a sphere centred at p meets the wall: the unit normal from the wall's nearest point
+  // towards p, and the distance to it, signed along the normal (< 0 behind the surface). A
+  // finite rectangle also has edges: beside it the nearest point is on its rim, so a sphere
+  // rounds the rim instead of meeting the face at once when it slides back over it (which
+  // would start the contact at the full depth its centre had reached behind the plane).
+  struct Touch {
+    Vec3 normal;
+    double distance;
+    bool reachable; // false: the surface cannot touch a sphere there (beside a jaw's arc)
+  };
+  Touch touch(const Vec3& p) const;
   // Normal stress the particles exert on the wall (Pa, compression positive).
   double normal_stress() const { return area > 0.0 ? -force.dot(normal) / area : 0.0; }
 

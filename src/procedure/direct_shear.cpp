@@ -104,7 +104,11 @@ ShearProgress start_direct_shear(Model& m, const DirectShear& spec) {
   check(spec.shear_displacement < 0.5 * size.x(),
         "the shear displacement must be less than half the box's length");
   const Bounds sb = m.joint->mesh.bounds();
-  const double gap = spec.gap > 0.0 ? spec.gap : mean_radius(p);
+  // The walls have rims (Wall::touch): a gap of 2.5 largest radii keeps the grains of one
+  // block, whose spheres reach up to a radius beyond the joint's height range, from the rims
+  // of the other half's walls.
+  const double gap =
+      spec.gap > 0.0 ? spec.gap : 2.5 * *std::max_element(p.r.begin(), p.r.end());
   // The halves stop short of the joint's height range by half the gap each.
   const double lower_top = sb.min.z() - 0.5 * gap, upper_bottom = sb.max.z() + 0.5 * gap;
   check(lower_top > box.lo.z() + 2.0 * mean_radius(p) &&
@@ -180,7 +184,7 @@ ShearRow read_stresses(const Model& m, const ShearProgress& s) {
     // On the upper block's grains; a gouge grain passes its load on through its contacts.
     const uint32_t up = p.side[j.j] > 0 ? j.j : j.i;
     if (p.flags[up] & gouge) continue;
-    const Vec3 on_j = j.normal_force * j.normal + j.shear_force;
+    const Vec3 on_j = j.normal_force * j.normal + j.shear_force + j.edge_force;
     across += up == j.j ? on_j : Vec3(-on_j);
   }
   r.shear_stress = -across.x() / area;

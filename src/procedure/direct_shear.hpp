@@ -26,7 +26,7 @@ struct DirectShear {
   double velocity = 0.0;                 // m/s of the upper half; 0: step_displacement / dt
   double step_displacement = 0.0;        // m per time step when velocity is 0; 0: 5e-5 x rmin
   double gap = 0.0;                      // m between the halves around the joint's height range;
-                                         // 0: the mean particle radius
+                                         // 0: 2.5 x the largest particle radius
   int rows = 400;                        // curve rows over the shear phase
   double ramp_displacement = 0.0;        // m of shear over which the upper half reaches its
                                          // velocity; 0: half the mean particle radius

@@ -45,7 +45,8 @@ json options_json(const ShearRunOptions& o, bool series) {
           {"equilibrium_ratio", t.equilibrium_ratio},
           {"max_consolidation_steps", t.max_consolidation_steps},
           {"frames", o.frames},
-          {"checkpoint_every", o.checkpoint_every}};
+          {"checkpoint_every", o.checkpoint_every},
+          {"energy", o.energy}};
 }
 
 ShearRunOptions options_from(const json& j, const fs::path& file) {
@@ -68,6 +69,7 @@ ShearRunOptions options_from(const json& j, const fs::path& file) {
     t.max_consolidation_steps = j.at("max_consolidation_steps").get<int64_t>();
     o.frames = j.at("frames").get<int>();
     o.checkpoint_every = j.at("checkpoint_every").get<int64_t>();
+    o.energy = j.value("energy", false); // absent before the energy budget
     if (o.normal_stresses.empty()) throw std::runtime_error("no normal stress");
     return o;
   } catch (const std::exception& e) {
@@ -188,35 +190,49 @@ std::string curve_csv(const std::vector<ShearRow>& rows) {
   return out;
 }
 
+// The energy budget since the test began (J): what the walls put in and where it went.
+json energy_json(const EnergyLedger& e) {
+  return {{"boundary_work_j", e.boundary_work},
+          {"kinetic_change_j", e.kinetic - e.kinetic_start},
+          {"strain_change_j", e.strain - e.strain_start},
+          {"friction_j", e.friction},
+          {"bond_breakage_j", e.bond_breakage},
+          {"damping_j", e.damping},
+          {"imbalance_j", e.imbalance()},
+          {"relative_imbalance", e.boundary_work != 0.0 ? e.imbalance() / e.boundary_work : 0.0}};
+}
+
 json summary_json(const ShearSummary& s, const ShearRunOptions& o, const ShearProgress& p,
-                  double joint_area) {
-  return {{"normal_stress_pa", s.normal_stress},
-          {"normal_stiffness_pa_per_m", s.normal_stiffness},
-          {"peak_shear_stress_pa", s.peak_shear_stress},
-          {"peak_shear_displacement_m", s.peak_shear_displacement},
-          {"peak_normal_stress_pa", s.peak_normal_stress},
-          {"residual_shear_stress_pa", s.residual_shear_stress},
-          {"residual_normal_stress_pa", s.residual_normal_stress},
-          {"peak_dilation_angle_deg", s.peak_dilation_angle},
-          {"final_normal_displacement_m", s.final_normal_displacement},
-          {"peak_friction_angle_deg",
-           s.peak_normal_stress > 0.0
-               ? std::atan(s.peak_shear_stress / s.peak_normal_stress) * 180.0 / M_PI
-               : 0.0},
-          {"cracks",
-           {{"tension", s.cracks_tension},
-            {"shear", s.cracks_shear},
-            {"on_joint", s.cracks_on_joint},
-            {"off_joint", s.cracks_off_joint}}},
-          {"gouge_particles", s.gouge_particles},
-          {"specimen", fs::absolute(o.specimen).string()},
-          {"joint_area_m2", joint_area},
-          {"box_length_m", p.lower_length},
-          {"box_width_m", p.width},
-          {"shear_displacement_m", o.test.shear_displacement},
-          {"velocity_m_per_s", p.velocity},
-          {"final_state", "final.vtp"},
-          {"frames", o.frames > 0 ? "frames.pvd" : ""}};
+                  double joint_area, const EnergyLedger& energy) {
+  json j = {{"normal_stress_pa", s.normal_stress},
+            {"normal_stiffness_pa_per_m", s.normal_stiffness},
+            {"peak_shear_stress_pa", s.peak_shear_stress},
+            {"peak_shear_displacement_m", s.peak_shear_displacement},
+            {"peak_normal_stress_pa", s.peak_normal_stress},
+            {"residual_shear_stress_pa", s.residual_shear_stress},
+            {"residual_normal_stress_pa", s.residual_normal_stress},
+            {"peak_dilation_angle_deg", s.peak_dilation_angle},
+            {"final_normal_displacement_m", s.final_normal_displacement},
+            {"peak_friction_angle_deg",
+             s.peak_normal_stress > 0.0
+                 ? std::atan(s.peak_shear_stress / s.peak_normal_stress) * 180.0 / M_PI
+                 : 0.0},
+            {"cracks",
+             {{"tension", s.cracks_tension},
+              {"shear", s.cracks_shear},
+              {"on_joint", s.cracks_on_joint},
+              {"off_joint", s.cracks_off_joint}}},
+            {"gouge_particles", s.gouge_particles},
+            {"specimen", fs::absolute(o.specimen).string()},
+            {"joint_area_m2", joint_area},
+            {"box_length_m", p.lower_length},
+            {"box_width_m", p.width},
+            {"shear_displacement_m", o.test.shear_displacement},
+            {"velocity_m_per_s", p.velocity},
+            {"final_state", "final.vtp"},
+            {"frames", o.frames > 0 ? "frames.pvd" : ""}};
+  if (energy.on) j["energy"] = energy_json(energy);
+  return j;
 }
 
 ShearSummary summary_from(const json& j, const fs::path& file) {
@@ -302,6 +318,7 @@ bool run_member(const fs::path& dir, const ShearRunOptions& o, Budget& budget, c
     if (log) log(tag + "resuming at step " + std::to_string(m.step));
   } else {
     m = load_model(o.specimen);
+    m.energy = EnergyLedger{.on = o.energy};
     s = start_direct_shear(m, spec);
     if (log) log(tag + "consolidating");
   }
@@ -398,7 +415,7 @@ bool run_member(const fs::path& dir, const ShearRunOptions& o, Budget& budget, c
   out = summarize_shear(s.rows, spec);
   write_file_atomic(dir / "curve.csv", curve_csv(s.rows));
   save_model(dir / "final.vtp", m);
-  write_json(summary_file, summary_json(out, o, s, joint_area_of(m)));
+  write_json(summary_file, summary_json(out, o, s, joint_area_of(m), m.energy));
   fs::remove(cp_state);
   fs::remove(cp_progress);
   return true;

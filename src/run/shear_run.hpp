@@ -21,6 +21,7 @@ struct ShearRunOptions {
   DirectShear test;                    // its normal_stress is set from the list
   int frames = 0;                      // ParaView frames over the shear (plus the first)
   int64_t checkpoint_every = 0;        // steps between checkpoints; 0: none
+  bool energy = false;                 // keep the energy budget (summary.json's "energy")
   double progress_seconds = 2.0;       // wall seconds between progress lines
 };
 

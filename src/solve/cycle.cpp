@@ -5,6 +5,7 @@
 #include <numbers>
 #include <omp.h>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "joint/joint_surface.hpp"
@@ -54,9 +55,16 @@ void update_servos(Model& m) {
   }
 }
 
+// What the motion of particles [a, b) did to the energy in one step (J): their kinetic
+// energy after it, the work of damping and of the loads from outside, their wall contacts'.
+struct MotionEnergy {
+  double kinetic = 0.0, damped = 0.0, external_work = 0.0;
+  ContactEnergy walls;
+};
+
 // The force-displacement updates of one step, the particle loads gathered, the motion
-// integrated.
-class Stepper {
+// integrated; with Tracked, the energy budget kept as well (m.energy).
+template <bool Tracked> class Stepper {
 public:
   explicit Stepper(Model& m)
       : m_(m), p_(m.particles), in_(m.interactions), mat_(m.material), dt_(m.dt),
@@ -70,10 +78,19 @@ public:
         broken_(static_cast<size_t>(omp_get_max_threads())),
         broken_joints_(static_cast<size_t>(omp_get_max_threads())) {}
 
+  static constexpr size_t chunk = 1024; // particles per task of the motion
+
   void run() {
     const size_t n = p_.size();
     if (frames_) cluster_velocities();
     const size_t blocks = in_.block_begin.size() - 1;
+    if constexpr (Tracked) {
+      block_energy_.assign(blocks, ContactEnergy{});
+      chunk_energy_.assign((n + chunk - 1) / chunk, MotionEnergy{});
+      loaded_before_.clear();
+      for (const AppliedLoad& l : m_.loads)
+        loaded_before_.push_back({p_.v[l.particle], p_.w[l.particle]});
+    }
     const bool has_leftovers = in_.block_pairs.back() < in_.pairs.size();
     // Small models run on one thread: a barrier costs more than their whole step.
     const bool parallel = n + in_.pairs.size() > 4096;
@@ -88,19 +105,20 @@ public:
           if (parity == 0)
             clear_loads(in_.block_begin[b], in_.block_begin[std::min(b + 2, blocks)]);
           Vec3 load = Vec3::Zero();
+          ContactEnergy energy;
           for (uint32_t q = in_.block_pairs[b]; q < in_.block_pairs[b + 1]; ++q)
-            pair_update(q, tid, load);
+            pair_update(q, tid, load, energy);
           block_gouge_load_[b] = load;
+          if constexpr (Tracked) block_energy_[b] = energy;
         }
       }
       if (has_leftovers) {
 #pragma omp single
         for (size_t q = in_.block_pairs.back(); q < in_.pairs.size(); ++q)
-          pair_update(static_cast<uint32_t>(q), tid, leftover_gouge_load_);
+          pair_update(static_cast<uint32_t>(q), tid, leftover_gouge_load_, leftover_energy_);
       }
       // Chunks of a fixed size, handed out dynamically: a thread the system preempts holds
       // up no more than one chunk.
-      constexpr size_t chunk = 1024;
 #pragma omp for schedule(dynamic, 1)
       for (size_t a = 0; a < n; a += chunk) integrate(a, std::min(n, a + chunk));
     }
@@ -128,11 +146,13 @@ private:
 
   // gouge_load gathers the forces of gouge grains on particles above the joint: with the
   // smooth joints' they are the load across the joint.
-  void pair_update(uint32_t q, int tid, Vec3& gouge_load) {
+  // energy gathers what the update does to the energy, when Tracked.
+  void pair_update(uint32_t q, int tid, Vec3& gouge_load, ContactEnergy& energy) {
     const Pair& pair = in_.pairs[q];
     const uint32_t i = pair.i, j = pair.j;
+    ContactEnergy* const e = Tracked ? &energy : nullptr;
     if (pair.joint >= 0) {
-      joint_update(pair, tid);
+      joint_update(pair, tid, e);
       return;
     }
     ParallelBond* bond = pair.bond >= 0 ? &m_.bonds[pair.bond] : nullptr;
@@ -149,11 +169,12 @@ private:
                                                   p_.r[j], p_.v[j], p_.w[j], dt_);
     const double inv_rsum = 1.0 / (p_.r[i] + p_.r[j]);
     const double kn = mat_.contact.normal_stiffness_from(std::min(p_.r[i], p_.r[j]), inv_rsum);
-    Vec3 force = in_.contacts[q].update(k, kn, kn * contact_inv_ratio_, mat_.contact.friction, dt_);
+    Vec3 force =
+        in_.contacts[q].update(k, kn, kn * contact_inv_ratio_, mat_.contact.friction, dt_, e);
     Vec3 moment = Vec3::Zero();
     if (bond) {
       const BondSection section(mat_.bond, p_.r[i], p_.r[j], inv_rsum, bond_inv_ratio_);
-      const ParallelBond::Load load = bond->update(k, section, mat_.bond, dt_);
+      const ParallelBond::Load load = bond->update(k, section, mat_.bond, dt_, e);
       force += load.force;
       moment = load.moment;
       if (!bond->intact())
@@ -173,6 +194,38 @@ private:
     p_.t[i] -= moment + k.arm_i * nf;
   }
 
+  // A smooth joint of a gouge grain. The grain carries no wall (it broke off the one it
+  // carried), so the joint acts along the spheres' centre line on their overlap beyond the
+  // depth they overlapped by, less the joint's own overlap, when the grain broke free
+  // (SmoothJoint::gouge_offset, set by free_fragments): the force goes on from what it was,
+  // and depends on the spheres' distance alone, so it does no work around a closed path. The
+  // walls' geometry, applied to a grain that has moved off its place on them, would press it
+  // with the height of another part of the surface; the spheres' whole overlap, which a
+  // smooth joint lets grow to a good part of a radius, would throw it out.
+  void gouge_joint_update(SmoothJoint& sj, uint32_t i, uint32_t j, const Vec3& d, const Vec3& dv,
+                          double area, ContactEnergy* e) {
+    const double dist = std::sqrt(d.squaredNorm());
+    const double spheres = p_.r[i] + p_.r[j] - dist; // the spheres' overlap
+    if (sj.gouge_offset < 0.0)                       // the first step since the grain broke free
+      sj.gouge_offset =
+          std::max(0.0, spheres - sj.normal_force / (mat_.smooth_joint.normal_stiffness * area));
+    const double overlap = spheres - sj.gouge_offset;
+    if (overlap <= 0.0) {
+      // As the spheres part, the depth follows them down: coming back, they meet at once,
+      // and once apart the pair is an ordinary contact.
+      sj.gouge_offset = std::max(0.0, spheres);
+      sj.separate();
+      return;
+    }
+    sj.turn_to(d / dist);
+    sj.overlap = overlap;
+    const Vec3 force =
+        sj.update(overlap, dv - dv.dot(sj.normal) * sj.normal, area, mat_.smooth_joint, e);
+    sj.edge_force.setZero();
+    p_.f[j] += force;
+    p_.f[i] -= force;
+  }
+
   // A pair across the joint: a smooth joint between the two walls that its particles carry.
   // Each particle carries the piece of the joint surface next to it, as it was at insertion,
   // moved with the particle since (x - x0). At the contact point c, the wall of the lower
@@ -183,16 +236,24 @@ private:
   // facet normals there). On a plane this is today's (u_lo - u_up).n exactly; on a rough
   // surface it follows both walls past every apex, where a normal frozen at the first touch
   // would extend a facet's plane for ever.
-  void joint_update(const Pair& pair, int tid) {
+  void joint_update(const Pair& pair, int tid, ContactEnergy* e) {
     SmoothJoint& sj = m_.smooth_joints[pair.joint];
     const uint32_t i = pair.i, j = pair.j;
     const Vec3 d = p_.x[j] - p_.x[i];
+    const double rmin = std::min(p_.r[i], p_.r[j]);
+    const double full_area = joint_area_factor_ * rmin * rmin;
+    const Vec3 dv = (p_.v[j] - p_.v[i]) * dt_;
+    if ((p_.flags[i] | p_.flags[j]) & gouge) {
+      gouge_joint_update(sj, i, j, d, dv, full_area, e);
+      return;
+    }
     const bool i_lower = p_.side[i] < p_.side[j];
     const uint32_t lo = i_lower ? i : j, up = i_lower ? j : i;
     const Vec3 u_lo = p_.x[lo] - p_.x0[lo], u_up = p_.x[up] - p_.x0[up];
     const Vec3 slid = u_up - u_lo;
-    const double rmin = std::min(p_.r[i], p_.r[j]);
-    double area = joint_area_factor_ * rmin * rmin;
+    double area = full_area;
+    double ramp_slope = 0.0; // -dA/d|d| on the ramp (m)
+    Vec3 centre_line = Vec3::Zero();
     if (!sj.bonded) {
       // An unbonded joint acts while its spheres touch, or, with a dilation angle, while they
       // are no farther apart than the opening that the roughness below the particle scale
@@ -204,9 +265,32 @@ private:
         return;
       }
       // The area grows from zero over the first tenth of min(R) inside that reach: a joint at
-      // its edge would otherwise switch on and off from step to step.
-      area *= std::min(1.0, (reach - std::sqrt(d2)) / (SmoothJoint::area_ramp * rmin));
+      // its edge would otherwise switch on and off from step to step. (A smoothstep ramp,
+      // whose push below would start and end at zero, steepened the saw-tooth's climb to
+      // 16.8 deg.)
+      const double dist = std::sqrt(d2), ramp = SmoothJoint::area_ramp * rmin;
+      if (reach - dist < ramp) {
+        area *= (reach - dist) / ramp;
+        ramp_slope = full_area / ramp;
+        centre_line = d / dist;
+      }
     }
+    // On the ramp the joint's energy 1/2 kn A(|d|) dn^2 grows as the spheres close in, so the
+    // joint also pushes them apart along their centre line by 1/2 kn dn^2 |dA/d|d||: without
+    // it, spheres that close in along the joint and leave it along its normal would gain
+    // energy from nothing.
+    auto act = [&](Vec3 force) {
+      sj.edge_force.setZero();
+      if (ramp_slope > 0.0 && sj.normal_force > 0.0 && area > 0.0) {
+        const double fn_per_area = sj.normal_force / area; // kn dn
+        sj.edge_force =
+            (0.5 * fn_per_area * fn_per_area / mat_.smooth_joint.normal_stiffness * ramp_slope) *
+            centre_line;
+        force += sj.edge_force;
+      }
+      p_.f[j] += force;
+      p_.f[i] -= force;
+    };
     // The contact point divides the centre line as the surface did at insertion.
     const double di = p_.joint_distance[i], dj = p_.joint_distance[j];
     const Vec3 c = p_.x[i] + (di + dj > 0.0 ? di / (di + dj) : 0.5) * d;
@@ -220,33 +304,32 @@ private:
     sj.turn_to(i_lower ? up_normal : Vec3(-up_normal));
     // Sub-particle roughness: the joint opens by tan(psi) times the walls' slide.
     sj.dilation = tan_dilation_ * (slid - slid.dot(up_normal) * up_normal).norm();
-    const Vec3 dv = (p_.v[j] - p_.v[i]) * dt_;
+    sj.overlap = overlap;
     const Vec3 shear = dv - dv.dot(sj.normal) * sj.normal;
     const bool was_bonded = sj.bonded;
-    const Vec3 force = sj.update(overlap, shear, area, mat_.smooth_joint);
+    act(sj.update(overlap, shear, area, mat_.smooth_joint, e));
     if (was_bonded && !sj.bonded)
       broken_joints_[tid].push_back({static_cast<uint32_t>(pair.joint), c, sj.normal});
-    p_.f[j] += force;
-    p_.f[i] -= force;
   }
 
   // Ball-wall contact of one particle with one wall, added to the particle's loads.
-  void wall_update(WallContact& c) {
+  void wall_update(WallContact& c, ContactEnergy* e) {
     const Wall& wall = m_.walls[c.wall];
     const uint32_t k = c.particle;
     ContactKinematics kin;
-    kin.normal = wall.normal_at(p_.x[k]); // from the wall (body i) to the particle (body j)
-    const double d = wall.distance(p_.x[k]);
+    const Wall::Touch touch = wall.touch(p_.x[k]);
+    kin.normal = touch.normal; // from the wall (body i) to the particle (body j)
+    const double d = touch.distance;
     kin.gap = d - p_.r[k];
     kin.arm_i = 0.0;
     kin.arm_j = p_.r[k];
     kin.velocity = p_.v[k] - p_.r[k] * p_.w[k].cross(kin.normal) - wall.velocity;
     kin.spin = p_.w[k];
     kin.turn = 0.5 * p_.w[k].dot(kin.normal) * dt_ * kin.normal;
-    const bool touching = kin.gap < 0.0 && d > -p_.r[k] && wall.covers(p_.x[k]);
-    if (!touching) kin.gap = 1.0; // beside the rectangle or behind the wall: no contact
+    const bool touching = kin.gap < 0.0 && d > -p_.r[k] && touch.reachable;
+    if (!touching) kin.gap = 1.0; // beside a jaw or behind the wall: no contact
     const double kn = wall.stiffness_factor * mat_.contact.wall_normal_stiffness(p_.r[k]);
-    c.force = c.contact.update(kin, kn, kn / mat_.contact.stiffness_ratio, wall.friction, dt_);
+    c.force = c.contact.update(kin, kn, kn / mat_.contact.stiffness_ratio, wall.friction, dt_, e);
     c.stiffness = touching ? kn : 0.0;
     p_.f[k] += c.force;
     p_.t[k] -= kin.arm_j * kin.normal_cross(c.force);
@@ -259,9 +342,15 @@ private:
     auto c = std::lower_bound(wc.begin(), wc.end(), static_cast<uint32_t>(a),
                               [](const WallContact& w, uint32_t k) { return w.particle < k; });
     const double alpha = mat_.damping;
+    MotionEnergy energy;
+    ContactEnergy* const e = Tracked ? &energy.walls : nullptr;
     for (size_t k = a; k < b; ++k) {
-      for (; c != wc.end() && c->particle == k; ++c) wall_update(*c);
+      for (; c != wc.end() && c->particle == k; ++c) wall_update(*c, e);
       if (p_.flags[k] & fixed_motion) {
+        // Prescribed motion does work against the loads that resist it.
+        if constexpr (Tracked)
+          energy.external_work -=
+              (p_.f[k] - weight(k)).dot(p_.v[k]) * dt_ + p_.t[k].dot(p_.w[k]) * dt_;
         p_.x[k] += p_.v[k] * dt_;
         continue;
       }
@@ -269,10 +358,68 @@ private:
       const Vec3 relative = cluster == Interactions::no_cluster
                                 ? p_.v[k]
                                 : Vec3(p_.v[k] - in_.cluster_velocity[cluster]);
-      p_.v[k] += damped(p_.f[k], relative, alpha) * (dt_ / p_.mass[k]);
-      p_.w[k] += damped(p_.t[k], p_.w[k], alpha) * (dt_ / p_.inertia[k]);
+      const Vec3 force = damped(p_.f[k], relative, alpha);
+      const Vec3 moment = damped(p_.t[k], p_.w[k], alpha);
+      if constexpr (Tracked) {
+        // Over the step the particle moves at the mean of its half-step velocities: the work
+        // of a load over it is the load times that mean, times dt (leapfrog).
+        const Vec3 v_mean = p_.v[k] + 0.5 * force * (dt_ / p_.mass[k]);
+        const Vec3 w_mean = p_.w[k] + 0.5 * moment * (dt_ / p_.inertia[k]);
+        energy.damped -= ((force - p_.f[k]).dot(v_mean) + (moment - p_.t[k]).dot(w_mean)) * dt_;
+        energy.external_work += weight(k).dot(v_mean) * dt_;
+      }
+      p_.v[k] += force * (dt_ / p_.mass[k]);
+      p_.w[k] += moment * (dt_ / p_.inertia[k]);
       p_.x[k] += p_.v[k] * dt_;
+      if constexpr (Tracked)
+        energy.kinetic +=
+            0.5 * (p_.mass[k] * p_.v[k].squaredNorm() + p_.inertia[k] * p_.w[k].squaredNorm());
     }
+    if constexpr (Tracked) chunk_energy_[a / chunk] = energy;
+  }
+
+  // Gravity on particle k's true mass (N).
+  Vec3 weight(size_t k) const {
+    const double r = p_.r[k];
+    return mat_.density * 4.0 / 3.0 * std::numbers::pi * r * r * r * m_.gravity;
+  }
+
+  // Adds the step to the energy budget: the sums in block and chunk order, so the same
+  // whatever the thread count; the walls' work from their forces and the velocities that move
+  // them this step.
+  void account_energy() {
+    ContactEnergy contacts = leftover_energy_;
+    for (const ContactEnergy& b : block_energy_) contacts += b;
+    double kinetic = 0.0, damped = 0.0, work = 0.0;
+    for (const MotionEnergy& c : chunk_energy_) {
+      contacts += c.walls;
+      kinetic += c.kinetic;
+      damped += c.damped;
+      work += c.external_work;
+    }
+    for (size_t l = 0; l < m_.loads.size(); ++l) {
+      const AppliedLoad& load = m_.loads[l];
+      if (p_.flags[load.particle] & fixed_motion) continue;
+      const auto& [v, w] = loaded_before_[l];
+      work += (load.force.dot(0.5 * (v + p_.v[load.particle])) +
+               load.moment.dot(0.5 * (w + p_.w[load.particle]))) *
+              dt_;
+    }
+    for (const Wall& w : m_.walls) work -= w.force.dot(w.velocity) * dt_;
+    EnergyLedger& ledger = m_.energy;
+    if (!ledger.started) {
+      ledger.restart();
+      ledger.started = true;
+      ledger.kinetic_start = kinetic;
+      ledger.strain_start = contacts.strain;
+    } else {
+      ledger.boundary_work += work;
+      ledger.friction += contacts.slip;
+      ledger.bond_breakage += contacts.breakage;
+      ledger.damping += damped;
+    }
+    ledger.kinetic = kinetic;
+    ledger.strain = contacts.strain;
   }
 
   void finish() {
@@ -296,6 +443,7 @@ private:
     for (Wall& w : m_.walls)
       if (w.contact_stiffness > 0.0) w.contact_speed /= w.contact_stiffness;
     update_servos(m_);
+    if constexpr (Tracked) account_energy();
     for (Wall& w : m_.walls) w.point += w.velocity * dt_;
 
     // Cracks in bond order (parallel bonds, then the joints' bonds), so the record does not
@@ -406,6 +554,11 @@ private:
   const bool frames_;                  // damping in the bond clusters' frames (a jointed specimen)
   std::vector<Vec3> block_gouge_load_; // by block of particles
   Vec3 leftover_gouge_load_ = Vec3::Zero();
+  // Energy of the step, when Tracked: by block of pairs, by chunk of particles.
+  std::vector<ContactEnergy> block_energy_;
+  ContactEnergy leftover_energy_;
+  std::vector<MotionEnergy> chunk_energy_;
+  std::vector<std::pair<Vec3, Vec3>> loaded_before_; // v and w of the loaded particles
   std::vector<std::vector<BrokenBond>> broken_, broken_joints_;
 };
 
@@ -413,7 +566,10 @@ private:
 
 void step(Model& m) {
   update_neighbors(m);
-  Stepper(m).run();
+  if (m.energy.on)
+    Stepper<true>(m).run();
+  else
+    Stepper<false>(m).run();
 }
 
 void cycle(Model& m, int64_t n) {
