@@ -160,9 +160,21 @@ TEST(DirectShear, BreakableTeethAtHighNormalStressFallBelowPattonAndCrackOnTheFa
   spec.shear_displacement = 5e-4;
   spec.step_displacement = 1e-4 * 4e-4;
   spec.rows = 40;
+  m.energy.on = true;
   ShearProgress s = start_direct_shear(m, spec);
   run_direct_shear(m, spec, s);
   const ShearSummary summary = summarize_shear(s.rows, spec);
+  // The walls' work equals friction + strain + breakage + damping (+ the kinetic energy left)
+  // within 2%, on breaking rock at a high normal stress (docs/energy.md).
+  const EnergyLedger& e = m.energy;
+  RecordProperty("energy_imbalance_over_work", std::to_string(e.imbalance() / e.boundary_work));
+  RecordProperty("damping_over_work", std::to_string(e.damping / e.boundary_work));
+  RecordProperty("friction_over_work", std::to_string(e.friction / e.boundary_work));
+  RecordProperty("breakage_over_work", std::to_string(e.bond_breakage / e.boundary_work));
+  EXPECT_LT(std::abs(e.imbalance()), 0.02 * e.boundary_work)
+      << "W " << e.boundary_work << " = dEk " << e.kinetic - e.kinetic_start << " + dEs "
+      << e.strain - e.strain_start << " + Ef " << e.friction << " + Eb " << e.bond_breakage
+      << " + Ed " << e.damping << " + " << e.imbalance();
   RecordProperty(
       "peak_over_patton",
       std::to_string(summary.peak_shear_stress / (summary.peak_normal_stress * std::tan(phi + i))));

@@ -194,8 +194,19 @@ private:
     p_.t[i] -= moment + k.arm_i * nf;
   }
 
-  // A smooth joint of a gouge grain. The grain carries no wall (it broke off the one it
-  // carried), so the joint acts along the spheres' centre line on their overlap beyond the
+  // Whether particle k belongs to a fragment too small to carry a wall: fewer grains (by mass)
+  // than wall_grains, bonded together. A carried piece of wall moves with its grains but does
+  // not turn with them, and a small fragment turns fast: measured from its piece of wall, the
+  // overlap made energy from nothing (at 40 MPa on the breakable saw-tooth, 12% of the walls'
+  // work with fragments of up to 3 grains carrying walls, 2% up to 10, 1.6% up to 30).
+  static constexpr double wall_grains = 30.0;
+  bool in_small_fragment(uint32_t k) const {
+    const uint32_t c = in_.cluster[k];
+    return c != Interactions::no_cluster && in_.cluster_mass[c] < wall_grains * p_.mass[k];
+  }
+
+  // A smooth joint of a gouge grain, or of a grain of a fragment too small to carry a wall.
+  // The grain carries no wall (it broke off the one it carried), so the joint acts along the spheres' centre line on their overlap beyond the
   // depth they overlapped by, less the joint's own overlap, when the grain broke free
   // (SmoothJoint::gouge_offset, set by free_fragments): the force goes on from what it was,
   // and depends on the spheres' distance alone, so it does no work around a closed path. The
@@ -243,7 +254,7 @@ private:
     const double rmin = std::min(p_.r[i], p_.r[j]);
     const double full_area = joint_area_factor_ * rmin * rmin;
     const Vec3 dv = (p_.v[j] - p_.v[i]) * dt_;
-    if ((p_.flags[i] | p_.flags[j]) & gouge) {
+    if (((p_.flags[i] | p_.flags[j]) & gouge) || in_small_fragment(i) || in_small_fragment(j)) {
       gouge_joint_update(sj, i, j, d, dv, full_area, e);
       return;
     }
