@@ -32,8 +32,9 @@ struct LinearContact {
   // Advances the contact by one step and returns the force on body j (body i gets its
   // opposite). A contact that does not overlap carries nothing and forgets its history.
   // With e, adds what the step did to the energy.
-  Vec3 update(const ContactKinematics& k, double kn, double ks, double friction, double dt,
-              ContactEnergy* e = nullptr) {
+  // Inlined, so that the solver's untracked step (e a null constant) carries no energy code.
+  [[gnu::always_inline]] Vec3 update(const ContactKinematics& k, double kn, double ks,
+                                     double friction, double dt, ContactEnergy* e = nullptr) {
     const double overlap = k.overlap();
     if (overlap <= 0.0) {
       shear_force.setZero();

@@ -93,8 +93,9 @@ struct ParallelBond {
   // Advances the bond by one step. When it breaks, its forces vanish, broken names the mode,
   // and the returned load is zero. With e, adds the cement's strain energy after the step,
   // or, when it broke, the energy it held, to e.
-  Load update(const ContactKinematics& k, const BondSection& s, const ParallelBondProperties& p,
-              double dt, ContactEnergy* e = nullptr) {
+  [[gnu::always_inline]] Load update(const ContactKinematics& k, const BondSection& s,
+                                     const ParallelBondProperties& p, double dt,
+                                     ContactEnergy* e = nullptr) {
     shear_force = k.rotate_with_plane(shear_force);
     bending_moment = k.rotate_with_plane(bending_moment);
     normal_force += s.kn * s.area * k.normal_increment(dt);

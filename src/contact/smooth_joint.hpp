@@ -73,8 +73,8 @@ struct SmoothJoint {
   // (i gets the opposite).
   // With e, adds the joint's strain energy after the step to e; a bond that breaks adds
   // what its springs held beyond what the unbonded joint goes on holding.
-  Vec3 update(double overlap, const Vec3& shear, double area, const SmoothJointProperties& p,
-              ContactEnergy* e = nullptr) {
+  [[gnu::always_inline]] Vec3 update(double overlap, const Vec3& shear, double area,
+                                     const SmoothJointProperties& p, ContactEnergy* e = nullptr) {
     const double kn = p.normal_stiffness * area, ks = p.shear_stiffness * area;
     const Vec3 trial = shear_force - ks * shear;
     double bonded_energy = 0.0; // held by a bond that breaks this step
