@@ -147,8 +147,12 @@ TEST(DirectShear, ConstantNormalStiffnessRaisesTheNormalStressWithTheDilation) {
 // that the upper block rides up, and the peak falls below Patton's line. The teeth are those
 // of the Patton test's 15 deg saw-tooth at twice its wavelength, 2.1 mm tall (several grains:
 // teeth one grain tall held the line up to 60 MPa), in a box as tall as it is long, so that
-// its ends, which carry tau L / H, do not fail first. Specimens of seeds 7, 8 and 9 peaked at
-// 0.930, 0.966 and 0.982 of Patton's line at 40 MPa; unbreakable teeth hold it within 0.1%.
+// its ends, which carry tau L / H, do not fail first. Seed 7 peaks at 0.62 of Patton's line at
+// 40 MPa (0.72 and 0.59 with box gaps of 1.2 and 4 largest radii instead of 2.5: the teeth
+// stand in the band between the halves, which nothing holds sideways); unbreakable teeth hold
+// the line within 0.1%. (Seeds 7, 8 and 9 peaked at 0.93-0.98 while grains that bulged out of
+// that band and slid back over a side wall's face were thrown back in with energy from
+// nothing, docs/energy.md.)
 // The cracks judged are those up to the peak: where the strength was lost.
 TEST(DirectShear, BreakableTeethAtHighNormalStressFallBelowPattonAndCrackOnTheFacingFaces) {
   Model m =
@@ -213,6 +217,25 @@ TEST(DirectShear, BreakableTeethAtHighNormalStressFallBelowPattonAndCrackOnTheFa
   EXPECT_GT(facing, 2 * (away + elsewhere))
       << facing << " cracks near faces facing the shear, " << away << " near the others, "
       << elsewhere << " elsewhere";
+}
+
+// The same breakable teeth at a low normal stress ride up without breaking through: the peak
+// stays on Patton's line tan(phi + i), the lower branch of his bilinear law, while at 40 MPa
+// (above) it falls below it.
+TEST(DirectShear, BreakableTeethAtLowNormalStressFollowPatton) {
+  Model m =
+      load_model(test::jointed_box({"saw15w16-16x8x16", Vec3(0.016, 0.008, 0.016), 4e-4,
+                                    test::sawtooth_surface(0.024, 0.012, 15.0, 0.016), false}));
+  const double phi = std::atan(m.material.smooth_joint.friction), i = 15.0 * deg;
+  DirectShear spec;
+  spec.normal_stress = 1e6;
+  spec.shear_displacement = 5e-4;
+  spec.step_displacement = 1e-4 * 4e-4;
+  spec.rows = 40;
+  const Result r = shear(std::move(m), spec);
+  const double patton = r.summary.peak_normal_stress * std::tan(phi + i);
+  RecordProperty("peak_over_patton", std::to_string(r.summary.peak_shear_stress / patton));
+  EXPECT_NEAR(r.summary.peak_shear_stress, patton, 0.03 * patton);
 }
 
 TEST(DirectShear, BondedJointPeaksAboveTheUnbondedOneAndFallsToItsResidual) {
