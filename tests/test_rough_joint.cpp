@@ -174,9 +174,10 @@ TEST(RoughJoint, PlanarJointWithADilationAngleRisesAtTanPsiOverTenDiameters) {
 }
 
 // A self-affine surface made at 1 mm, particles of rmin 0.3 mm (a mean diameter of 0.8 mm,
-// below the surface's resolution): the platen rises no higher than rigid mated walls would.
-// (How much lower it rides, measured at two particle sizes, is in docs/joint.md: the walls
-// act only where particles across the joint touch, which samples them at the grain scale.)
+// below the surface's resolution): the platen rises no higher than rigid mated walls would,
+// and at least 0.8 as high (0.93, 0.83 and 0.85 of them at 0.5, 1 and 2 mm; the walls act
+// only where particles across the joint touch, which samples them at the grain scale: at
+// other particle sizes, docs/joint.md).
 TEST(RoughJoint, SelfAffineSurfaceDilatesAsRigidMatedWallsWouldAtMost) {
   test::JointedBox box{"fractal1mm-16x8x10-r0.3", Vec3(0.016, 0.008, 0.010), 3e-4, {}, false};
   box.surface.kind = SyntheticKind::fractal;
@@ -210,6 +211,7 @@ TEST(RoughJoint, SelfAffineSurfaceDilatesAsRigidMatedWallsWouldAtMost) {
     std::printf("ds %.2f mm: platen rise %.4f mm, rigid mated walls %.4f mm, ratio %.3f\n",
                 row.shear_displacement * 1e3, row.normal_displacement * 1e3, rigid * 1e3, ratio);
     EXPECT_LE(ratio, 1.05) << "at ds " << row.shear_displacement;
+    EXPECT_GE(ratio, 0.8) << "at ds " << row.shear_displacement;
     EXPECT_GT(row.normal_displacement, 0.0) << "at ds " << row.shear_displacement;
   }
 }

@@ -206,13 +206,14 @@ private:
   }
 
   // A smooth joint of a gouge grain, or of a grain of a fragment too small to carry a wall.
-  // The grain carries no wall (it broke off the one it carried), so the joint acts along the spheres' centre line on their overlap beyond the
-  // depth they overlapped by, less the joint's own overlap, when the grain broke free
-  // (SmoothJoint::gouge_offset, set by free_fragments): the force goes on from what it was,
-  // and depends on the spheres' distance alone, so it does no work around a closed path. The
-  // walls' geometry, applied to a grain that has moved off its place on them, would press it
-  // with the height of another part of the surface; the spheres' whole overlap, which a
-  // smooth joint lets grow to a good part of a radius, would throw it out.
+  // The grain carries no wall (it broke off the one it carried), so the joint acts along the
+  // spheres' centre line, on their overlap beyond the depth they overlapped by when the grain
+  // broke free less the joint's own overlap then (SmoothJoint::gouge_offset, set at the first
+  // such step): the force goes on from what it was, and depends on the spheres' distance
+  // alone, so it does no work around a closed path. The walls' geometry, applied to a grain
+  // that has moved off its place on them, would press it with the height of another part of
+  // the surface; the spheres' whole overlap, which a smooth joint lets grow to a good part of
+  // a radius, would throw it out.
   void gouge_joint_update(SmoothJoint& sj, uint32_t i, uint32_t j, const Vec3& d, const Vec3& dv,
                           double area, ContactEnergy* e) {
     const double dist = std::sqrt(d.squaredNorm());
