@@ -24,7 +24,7 @@ material=samples/calibration/granite-calibrated.ini
 
 [ -f "$out/sawtooth.vtp" ] ||
   $bin/rj-import --synthetic sawtooth --angle 15deg --wavelength 16mm --size 24mm,12mm \
-    --resolution 0.5mm -o "$out/sawtooth.vtp" --report "$out/sawtooth.json" > /dev/null
+    --resolution 0.5mm -o "$out/sawtooth.vtp" --report "$out/sawtooth.json" > /dev/null 2>&1
 
 num() { sed -n "s/.*\"$2\": *\([-0-9.eE+]*\).*/\1/p" "$1" | head -1; }
 printf "%-9s %-12s %-14s %-14s %-12s %-8s %-8s\n" friction peak_MPa peak_over_sn residual_MPa \

@@ -85,6 +85,51 @@ TEST(LinearContact, WallForceIsStiffnessTimesOverlap) {
 
 // A curved jaw (radius Rj about an axis along y through (0, 0, Rj)) pushes a ball touching
 // it off its apex along the radius through the ball, by kn times the overlap.
+// A finite wall is a plate with edges: a sphere beside it meets its rim, along the line from
+// the rim's nearest point, and one that got behind it meets its back face; each with the force
+// kn times the overlap. (Met only by its front face, a sphere sliding back over the face, or
+// coming from behind, would start at the full depth its centre had reached past the plane.)
+TEST(LinearContact, FiniteWallIsAPlateMetByItsRimAndBothFaces) {
+  const Material mat = test::stiff_rock();
+  const double r = 1e-3, overlap = 2e-6;
+  const Wall plate = Wall::rectangle("plate", Vec3::Zero(), Vec3::UnitZ(), Vec3::UnitX(), 5e-3,
+                                     5e-3); // 10 x 10 mm in z = 0, facing +z
+  const double kn = pi * r * r * mat.contact.modulus / r;
+  const Vec3 off_rim = Vec3(1, 0, 1).normalized(); // from the edge x = 5 mm, outwards and up
+  const Vec3 rim_point(5e-3, 1e-3, 0.0);
+  struct Case {
+    Vec3 centre, normal;
+  };
+  for (const Case& c : {Case{Vec3(1e-3, 2e-3, r - overlap), Vec3::UnitZ()},
+                        Case{Vec3(1e-3, 2e-3, -(r - overlap)), -Vec3::UnitZ()},
+                        Case{rim_point + (r - overlap) * off_rim, off_rim}}) {
+    const Wall::Touch t = plate.touch(c.centre);
+    EXPECT_NEAR(t.distance, r - overlap, 1e-15);
+    EXPECT_NEAR((t.normal - c.normal).norm(), 0.0, 1e-12);
+    Model m;
+    m.material = mat;
+    m.particles.add(c.centre, r, mat.density);
+    m.particles.flags[0] |= fixed_motion;
+    m.walls.push_back(plate);
+    m.auto_timestep = false;
+    m.dt = 1e-9;
+    step(m);
+    const Vec3 f = m.particles.f[0];
+    EXPECT_NEAR(f.dot(c.normal), kn * overlap, 1e-9 * kn * overlap);
+    EXPECT_NEAR((f - f.dot(c.normal) * c.normal).norm(), 0.0, 1e-9 * kn * overlap);
+  }
+  // Farther than a radius from the rim, beside the plate: no force.
+  Model m;
+  m.material = mat;
+  m.particles.add(rim_point + (r + 1e-6) * off_rim, r, mat.density);
+  m.particles.flags[0] |= fixed_motion;
+  m.walls.push_back(plate);
+  m.auto_timestep = false;
+  m.dt = 1e-9;
+  step(m);
+  EXPECT_EQ(m.particles.f[0], Vec3::Zero());
+}
+
 TEST(LinearContact, JawForceIsRadialStiffnessTimesOverlap) {
   Material mat = test::stiff_rock();
   const double r = 1e-3, overlap = 2e-6, jaw_radius = 15e-3, angle = 0.3;

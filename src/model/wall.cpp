@@ -33,7 +33,10 @@ Wall::Touch Wall::touch(const Vec3& p) const {
   const Vec3 v = axis_v();
   const double a = d.dot(axis_u), b = d.dot(v);
   const double ca = std::clamp(a, -half_u, half_u), cb = std::clamp(b, -half_v, half_v);
-  if (ca == a && cb == b) return {normal, d.dot(normal), true};
+  if (ca == a && cb == b) { // a plate: a grain that got behind it meets its back face
+    const double h = d.dot(normal);
+    return {h >= 0.0 ? normal : Vec3(-normal), std::abs(h), true};
+  }
   const Vec3 from_rim = d - ca * axis_u - cb * v; // from the rim's nearest point to p
   const double r = from_rim.norm();
   if (!(r > 0.0)) return {normal, 0.0, true};

@@ -64,9 +64,11 @@ struct Wall {
   bool covers(const Vec3& p, double margin = 0.0) const;
   // Where a sphere centred at p meets the wall: the unit normal from the wall's nearest point
   // towards p, and the distance to it, signed along the normal (< 0 behind the surface). A
-  // finite rectangle also has edges: beside it the nearest point is on its rim, so a sphere
-  // rounds the rim instead of meeting the face at once when it slides back over it (which
-  // would start the contact at the full depth its centre had reached behind the plane).
+  // finite rectangle is a plate with edges: beside it the nearest point is on its rim, so a
+  // sphere rounds the rim instead of meeting the face at once when it slides back over it
+  // (which would start the contact at the full depth its centre had reached past the plane),
+  // and a grain that got out behind it meets its back face, not the front face at a depth of
+  // up to a diameter.
   struct Touch {
     Vec3 normal;
     double distance;

@@ -73,6 +73,8 @@ public:
         joint_area_factor_(std::numbers::pi * m.material.bond.radius_multiplier *
                            m.material.bond.radius_multiplier),
         tan_dilation_(std::tan(m.material.smooth_joint.dilation_angle)),
+        walls_passed_stress_(10.0 *
+                             std::max(m.material.bond.tensile_mean, m.material.bond.shear_mean)),
         frames_(m.joint != nullptr),
         block_gouge_load_(std::max<size_t>(m.interactions.block_begin.size(), 1) - 1, Vec3::Zero()),
         broken_(static_cast<size_t>(omp_get_max_threads())),
@@ -255,7 +257,8 @@ private:
     const double rmin = std::min(p_.r[i], p_.r[j]);
     const double full_area = joint_area_factor_ * rmin * rmin;
     const Vec3 dv = (p_.v[j] - p_.v[i]) * dt_;
-    if (((p_.flags[i] | p_.flags[j]) & gouge) || in_small_fragment(i) || in_small_fragment(j)) {
+    if (((p_.flags[i] | p_.flags[j]) & gouge) || in_small_fragment(i) || in_small_fragment(j) ||
+        sj.gouge_offset >= 0.0) {
       gouge_joint_update(sj, i, j, d, dv, full_area, e);
       return;
     }
@@ -313,6 +316,13 @@ private:
     }
     const Vec3 up_normal = (wall_lo.normal + wall_up.normal).normalized();
     const double overlap = ((wall_lo.z + u_lo.z()) - (wall_up.z + u_up.z())) * up_normal.z();
+    if (!sj.bonded && overlap * mat_.smooth_joint.normal_stiffness > walls_passed_stress_) {
+      // The walls have passed through each other (a block sank into crushed rock that was
+      // squeezed out): what the two grains meet is no longer the joint, and the walls' overlap
+      // would press them with that depth. From now on they meet along their centre line.
+      gouge_joint_update(sj, i, j, d, dv, full_area, e);
+      return;
+    }
     sj.turn_to(i_lower ? up_normal : Vec3(-up_normal));
     // Sub-particle roughness: the joint opens by tan(psi) times the walls' slide.
     sj.dilation = tan_dilation_ * (slid - slid.dot(up_normal) * up_normal).norm();
@@ -561,8 +571,11 @@ private:
   const Material& mat_;
   const double dt_;
   const double contact_inv_ratio_, bond_inv_ratio_;
-  const double joint_area_factor_;     // smooth-joint area / min(R1,R2)^2
-  const double tan_dilation_;          // tan(psi) of the smooth joints
+  const double joint_area_factor_; // smooth-joint area / min(R1,R2)^2
+  const double tan_dilation_;      // tan(psi) of the smooth joints
+  // Pa: a joint whose walls' overlap would press with more than ten times the cement's
+  // strength has walls that passed through each other, not walls in contact
+  const double walls_passed_stress_;
   const bool frames_;                  // damping in the bond clusters' frames (a jointed specimen)
   std::vector<Vec3> block_gouge_load_; // by block of particles
   Vec3 leftover_gouge_load_ = Vec3::Zero();

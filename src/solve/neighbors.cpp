@@ -231,8 +231,10 @@ void build_lists(Model& m, const std::vector<ContactHistory>& pair_hist,
     for (uint32_t w = 0; w < m.walls.size(); ++w) {
       Wall wall = m.walls[w];
       wall.point = in.wall_point_at_build[w];
+      // A finite wall is a plate, met from either face (Wall::touch).
       const double d = wall.distance(p.x_ref[k]);
-      if (d < p.r[k] + skin && d > -p.r[k] && wall.covers(p.x_ref[k], p.r[k] + skin)) {
+      const double behind = wall.finite && !wall.curved() ? p.r[k] + skin : p.r[k];
+      if (d < p.r[k] + skin && d > -behind && wall.covers(p.x_ref[k], p.r[k] + skin)) {
         WallContact c{k, w, LinearContact{}, Vec3::Zero(), 0.0};
         if (const ContactHistory* h =
                 find_history(wall_hist, (static_cast<uint64_t>(p.id[k]) << 32) | w))
