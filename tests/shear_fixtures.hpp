@@ -105,6 +105,15 @@ inline Result shear(Model m, DirectShear spec) {
   return {s.rows, summarize_shear(s.rows, spec), std::move(m)};
 }
 
+// The energy budget's terms, for a failure message: W = dEk + dEs + Ef + Eb + Ed + imbalance.
+inline std::string budget_terms(const EnergyLedger& e) {
+  return "W " + std::to_string(e.boundary_work) + " = dEk " +
+         std::to_string(e.kinetic - e.kinetic_start) + " + dEs " +
+         std::to_string(e.strain - e.strain_start) + " + Ef " + std::to_string(e.friction) +
+         " + Eb " + std::to_string(e.bond_breakage) + " + Ed " + std::to_string(e.damping) +
+         " + " + std::to_string(e.imbalance()) + " (J)";
+}
+
 inline double mean_diameter(const Model& m) {
   double s = 0.0;
   for (double r : m.particles.r) s += 2.0 * r;

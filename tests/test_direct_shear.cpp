@@ -176,9 +176,7 @@ TEST(DirectShear, BreakableTeethAtHighNormalStressFallBelowPattonAndCrackOnTheFa
   RecordProperty("friction_over_work", std::to_string(e.friction / e.boundary_work));
   RecordProperty("breakage_over_work", std::to_string(e.bond_breakage / e.boundary_work));
   EXPECT_LT(std::abs(e.imbalance()), 0.02 * e.boundary_work)
-      << "W " << e.boundary_work << " = dEk " << e.kinetic - e.kinetic_start << " + dEs "
-      << e.strain - e.strain_start << " + Ef " << e.friction << " + Eb " << e.bond_breakage
-      << " + Ed " << e.damping << " + " << e.imbalance();
+      << test::budget_terms(e);
   RecordProperty(
       "peak_over_patton",
       std::to_string(summary.peak_shear_stress / (summary.peak_normal_stress * std::tan(phi + i))));

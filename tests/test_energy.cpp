@@ -153,9 +153,7 @@ TEST(EnergyBudget, BreakingTeethCloseTheBudgetWithinTwoPercent) {
   EXPECT_GT(e.bond_breakage, 0.0);
   EXPECT_GT(e.damping, 0.0);
   EXPECT_LT(std::abs(e.imbalance()), 0.02 * e.boundary_work)
-      << "W " << e.boundary_work << " = dEk " << e.kinetic - e.kinetic_start << " + dEs "
-      << e.strain - e.strain_start << " + Ef " << e.friction << " + Eb " << e.bond_breakage
-      << " + Ed " << e.damping << " + " << e.imbalance();
+      << test::budget_terms(e);
 }
 
 // The budget is part of the state: a run saved and read back carries it on unchanged.
