@@ -31,11 +31,12 @@ int main(int argc, char** argv) {
         "gap between the box halves beyond the joint's height range (length); default: 2.5 x the "
         "largest particle radius, so that no grain of one block reaches the rims of the other "
         "half's walls")("rows", po::value<int>()->default_value(400),
-                           "rows of curve.csv over the shear")(
+                        "rows of curve.csv over the shear")(
         "frames", po::value<int>()->default_value(0),
         "ParaView frames over the shear (frames/*.vtp and frames.pvd), besides the first")(
         "energy",
-        "keep the energy budget (a few percent slower): summary.json's \"energy\" gives the "
+        "keep the energy budget (slower: every contact adds its energies): summary.json's "
+        "\"energy\" gives the "
         "walls' work since the test began and where it went, stored, dissipated by friction, "
         "by bonds breaking and by damping (J)")(
         "checkpoint-every", po::value<long>()->default_value(0),

@@ -10,7 +10,7 @@
 namespace rj {
 
 struct EnergyLedger {
-  bool on = false;      // tracked by the solver (costs a few percent per step)
+  bool on = false;      // tracked by the solver (every contact update adds its energies)
   bool started = false; // the first tracked step has set the reference
   // Since the first tracked step.
   double boundary_work = 0.0; // W
