@@ -175,7 +175,7 @@ TEST(RoughJoint, PlanarJointWithADilationAngleRisesAtTanPsiOverTenDiameters) {
 
 // A self-affine surface made at 1 mm, particles of rmin 0.3 mm (a mean diameter of 0.8 mm,
 // below the surface's resolution): the platen rises no higher than rigid mated walls would,
-// and at least 0.8 as high (0.93, 0.83 and 0.85 of them at 0.5, 1 and 2 mm; the walls act
+// and at least 0.8 as high (0.93, 0.83 and 0.82 of them at 0.5, 1 and 2 mm; the walls act
 // only where particles across the joint touch, which samples them at the grain scale: at
 // other particle sizes, docs/joint.md).
 TEST(RoughJoint, SelfAffineSurfaceDilatesAsRigidMatedWallsWouldAtMost) {
