@@ -114,10 +114,11 @@ TEST(RoughJoint, SinusoidRisesAsTwiceItsAmplitudeTimesTheSineOfPiDsOverTheWavele
 }
 
 // CNS: the normal stress follows the stiffness times the teeth's geometry, tan(i) ds, not the
-// servo's own reading of the platen: the joint's forces to 0.375 of the wavelength, the
-// platen's to 0.425. Nearer the apexes the faces still in contact are narrower than a grain
-// and fewer than ten contacts carry the block, which bounces on them (measured: the joint's
-// row means swing 4% from 0.4, the platen's 30% from 0.44 of the wavelength).
+// servo's own reading of the platen, up to the apexes, from the joint's forces and from the
+// platen. At the default shear velocity: near the apexes the faces still in contact are
+// narrower than a grain and a few contacts carry the block, which bounces on them if sheared
+// faster (measured at 4x the default, the joint's row means swing 9% and the platen's 2.3%
+// beyond 0.375 of the wavelength; at the default 1.7% and 0.8%).
 TEST(RoughJoint, ConstantNormalStiffnessFollowsTheTeethsGeometry) {
   Model m = unbreakable({"saw15-16x8x10", Vec3(0.016, 0.008, 0.010), 4e-4,
                          test::sawtooth_surface(0.024, 0.012, 15.0, 0.008), false});
@@ -126,7 +127,6 @@ TEST(RoughJoint, ConstantNormalStiffnessFollowsTheTeethsGeometry) {
   spec.normal_stress = 1e6;
   spec.normal_stiffness = 1e9; // Pa/m: sigma_n doubles over half a wavelength
   spec.shear_displacement = 0.5 * L;
-  spec.step_displacement = 2e-4 * 4e-4;
   spec.rows = 80;
   const Result r = shear(std::move(m), spec);
   int n = 0;
@@ -134,17 +134,13 @@ TEST(RoughJoint, ConstantNormalStiffnessFollowsTheTeethsGeometry) {
     if (row.shear_displacement < 0.1 * L) continue;
     const double expected =
         spec.normal_stress + spec.normal_stiffness * std::tan(i) * row.shear_displacement;
-    if (row.shear_displacement <= 0.375 * L) {
-      EXPECT_NEAR(row.normal_stress, expected, 0.03 * expected)
-          << "at ds " << row.shear_displacement;
-      ++n;
-    }
-    if (row.shear_displacement <= 0.425 * L) {
-      EXPECT_NEAR(row.platen_normal_stress, expected, 0.03 * expected)
-          << "at ds " << row.shear_displacement;
-    }
+    EXPECT_NEAR(row.normal_stress, expected, 0.03 * expected) << "at ds " << row.shear_displacement;
+    EXPECT_NEAR(row.platen_normal_stress, expected, 0.03 * expected)
+        << "at ds " << row.shear_displacement;
+    ++n;
   }
-  EXPECT_GT(n, 40);
+  EXPECT_GE(n, 63); // every row from 0.1 of the wavelength
+  EXPECT_GT(r.rows.back().shear_displacement, 0.49 * L);
 }
 
 // A planar joint with a dilation angle: the block rises at tan(psi), through the contacts that
