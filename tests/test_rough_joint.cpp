@@ -169,13 +169,15 @@ TEST(RoughJoint, PlanarJointWithADilationAngleRisesAtTanPsiOverTenDiameters) {
   EXPECT_GT(n, 85);
 }
 
-// A self-affine surface made at 1 mm, particles of rmin 0.3 mm (a mean diameter of 0.8 mm,
-// below the surface's resolution): the platen rises no higher than rigid mated walls would,
-// and at least 0.8 as high (0.93, 0.83 and 0.82 of them at 0.5, 1 and 2 mm; the walls act
-// only where particles across the joint touch, which samples them at the grain scale: at
-// other particle sizes, docs/joint.md).
-TEST(RoughJoint, SelfAffineSurfaceDilatesAsRigidMatedWallsWouldAtMost) {
-  test::JointedBox box{"fractal1mm-16x8x10-r0.3", Vec3(0.016, 0.008, 0.010), 3e-4, {}, false};
+// A self-affine surface made at 1 mm: the platen rises no higher than rigid mated walls would,
+// and at least 0.8 as high, at two particle sizes, rmin 0.3 mm (a mean diameter of 0.8 mm,
+// below the surface's resolution) and 0.4 mm (1.06 mm). Measured, at 0.5, 1 and 2 mm: 0.97,
+// 0.88, 0.94 of them at rmin 0.3 mm; 0.99, 0.90, 0.86 at 0.4 mm (the walls act where grains
+// across the joint are within reach, which samples them at the grain scale: docs/joint.md).
+void dilates_as_rigid_mated_walls_at_most(double rmin) {
+  char name[64];
+  std::snprintf(name, sizeof name, "fractal1mm-16x8x10-r%.1f", rmin * 1e3);
+  test::JointedBox box{name, Vec3(0.016, 0.008, 0.010), rmin, {}, false};
   box.surface.kind = SyntheticKind::fractal;
   box.surface.length = 0.024;
   box.surface.width = 0.012;
@@ -196,20 +198,28 @@ TEST(RoughJoint, SelfAffineSurfaceDilatesAsRigidMatedWallsWouldAtMost) {
   DirectShear spec;
   spec.normal_stress = 0.5e6;
   spec.shear_displacement = 2e-3;
-  spec.step_displacement = 2e-4 * 3e-4;
+  spec.step_displacement = 2e-4 * rmin;
   spec.rows = 80;
   const Result r = shear(std::move(m), spec);
   for (double ds : {0.5e-3, 1e-3, 2e-3}) {
     const ShearRow& row = row_at(r.rows, ds);
     const double rigid = rigid_mated_dilation(surface->locator, plan, row.shear_displacement, 1e-4);
     const double ratio = row.normal_displacement / rigid;
-    RecordProperty("dilation_ratio_at_" + std::to_string(ds), std::to_string(ratio));
-    std::printf("ds %.2f mm: platen rise %.4f mm, rigid mated walls %.4f mm, ratio %.3f\n",
-                row.shear_displacement * 1e3, row.normal_displacement * 1e3, rigid * 1e3, ratio);
+    std::printf("rmin %.1f mm, ds %.2f mm: platen rise %.4f mm, rigid mated walls %.4f mm, "
+                "ratio %.3f\n",
+                rmin * 1e3, row.shear_displacement * 1e3, row.normal_displacement * 1e3,
+                rigid * 1e3, ratio);
     EXPECT_LE(ratio, 1.05) << "at ds " << row.shear_displacement;
     EXPECT_GE(ratio, 0.8) << "at ds " << row.shear_displacement;
-    EXPECT_GT(row.normal_displacement, 0.0) << "at ds " << row.shear_displacement;
   }
+}
+
+TEST(RoughJoint, SelfAffineSurfaceDilatesAsRigidMatedWallsWouldAtMostWithGrainsOfRmin03mm) {
+  dilates_as_rigid_mated_walls_at_most(3e-4);
+}
+
+TEST(RoughJoint, SelfAffineSurfaceDilatesAsRigidMatedWallsWouldAtMostWithGrainsOfRmin04mm) {
+  dilates_as_rigid_mated_walls_at_most(4e-4);
 }
 
 } // namespace

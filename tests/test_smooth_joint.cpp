@@ -2,6 +2,7 @@
 // and joint insertion into a bonded lattice.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -120,20 +121,22 @@ TEST(SmoothJoint, BondedBreaksInShearAtCohesionPlusFrictionTimesNormalStress) {
   EXPECT_EQ(sj.state, JointState::sliding);
 }
 
-// Two spheres across a planar joint tilted 30 degrees about y: the centre line is vertical,
-// the joint normal is not. The force follows the joint, and no moment acts.
-TEST(SmoothJoint, InTheEngineTheAreaGrowsOverATenthOfTheRadiusOfOverlap) {
+// Two spheres across a planar joint that closes by 0.1 um: the joint acts while the spheres
+// are within the walls' reach (one smaller radius beyond touching), its area growing from zero
+// over the first tenth of that radius inside the reach; beyond the reach no force.
+TEST(SmoothJoint, InTheEngineTheAreaGrowsOverATenthOfTheRadiusInsideTheWallsReach) {
   Material mat = test::stiff_rock();
   mat.smooth_joint = joint_props();
-  const double r = 5e-4;
-  for (double overlap_fraction : {0.02, 0.05, 0.2}) {
-    Model m = test::two_spheres(r, r, 2 * r - overlap_fraction * r, mat);
+  const double r = 5e-4, reach = 2 * r + SmoothJoint::wall_reach * r;
+  for (double inside : {-0.02, 0.02, 0.05, 0.2, 1.1}) { // how far within the reach, in radii
+    const double distance = reach - inside * r;
+    Model m = test::two_spheres(r, r, distance, mat);
     SyntheticSpec plane;
     plane.kind = SyntheticKind::planar;
     plane.length = plane.width = 0.01;
     plane.resolution = 1e-3;
     TriangleMesh s = make_synthetic_surface(plane);
-    for (Vec3& v : s.vertices) v.z() = r - 0.5 * overlap_fraction * r;
+    for (Vec3& v : s.vertices) v.z() = 0.5 * distance;
     m.joint = std::make_shared<const JointSurface>(s);
     m.particles.side = {-1, 1};
     m.particles.joint_distance = {m.joint->distance(m.particles.x[0]),
@@ -143,11 +146,14 @@ TEST(SmoothJoint, InTheEngineTheAreaGrowsOverATenthOfTheRadiusOfOverlap) {
     m.particles.x[1].z() -= 1e-7; // closes the joint by 0.1 um
     step(m);
     const double full = mat.smooth_joint.normal_stiffness * std::numbers::pi * r * r * 1e-7;
-    const double ramp = std::min(1.0, (overlap_fraction * r + 1e-7) / (0.1 * r));
-    EXPECT_NEAR(m.smooth_joints.at(0).normal_force, ramp * full, 1e-9 * full) << overlap_fraction;
+    const double ramp = std::clamp((inside * r + 1e-7) / (0.1 * r), 0.0, 1.0);
+    const double fn = m.smooth_joints.empty() ? 0.0 : m.smooth_joints.at(0).normal_force;
+    EXPECT_NEAR(fn, ramp * full, 1e-9 * full) << inside;
   }
 }
 
+// Two spheres across a planar joint tilted 30 degrees about y: the centre line is vertical,
+// the joint normal is not. The force follows the joint, and no moment acts.
 TEST(SmoothJoint, InTheEngineTheForceFollowsTheJointNormalNotTheCentreLine) {
   Material mat = test::stiff_rock();
   mat.smooth_joint = joint_props();

@@ -37,6 +37,12 @@ struct SmoothJoint {
   // An unbonded joint's area grows from zero to A over this fraction of min(R1,R2) of the
   // spheres' overlap, so that joints at the edge of touching do not chatter.
   static constexpr double area_ramp = 0.1;
+  // An unbonded joint measures its walls while its spheres are no farther apart than this
+  // fraction of min(R1,R2), not only while they touch: each grain carries the surface around
+  // it, and between the pairs that touch a packing leaves holes through which the walls would
+  // pass unresisted (on a self-affine surface at rmin 0.4 mm the platen rose to 0.76 of rigid
+  // walls' height at 1 mm of shear with touching pairs alone, 0.90 with this reach).
+  static constexpr double wall_reach = 1.0;
 
   uint32_t i = 0, j = 0;           // particle indices, i < j (reordered with the particles)
   Vec3 normal = Vec3::UnitZ();     // joint normal, unit, from i's side of the joint to j's

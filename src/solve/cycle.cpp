@@ -270,10 +270,11 @@ private:
     double ramp_slope = 0.0; // -dA/d|d| on the ramp (m)
     Vec3 centre_line = Vec3::Zero();
     if (!sj.bonded) {
-      // An unbonded joint acts while its spheres touch, or, with a dilation angle, while they
-      // are no farther apart than the opening that the roughness below the particle scale
+      // An unbonded joint acts while its spheres are within the walls' reach of each other
+      // and, with a dilation angle, the opening that the roughness below the particle scale
       // holds between the walls (at most tan(psi) times the walls' slide).
-      const double reach = p_.r[i] + p_.r[j] + tan_dilation_ * slid.norm();
+      const double reach =
+          p_.r[i] + p_.r[j] + SmoothJoint::wall_reach * rmin + tan_dilation_ * slid.norm();
       const double d2 = d.squaredNorm();
       if (d2 >= reach * reach) {
         sj.separate();

@@ -67,22 +67,24 @@ bool across_joint(const Particles& p, uint32_t i, uint32_t j) {
   return p.side[i] != 0 && p.side[j] != 0 && p.side[i] != p.side[j];
 }
 
-// With a dilation angle, unbonded smooth joints act while their spheres are no farther apart
-// than tan(psi) times their walls' slide (solve/cycle.cpp): the pairs across the joint are
-// listed that far too, among the particles that carry the joint's walls (their spheres within
-// a radius of the surface at insertion).
+// Unbonded smooth joints act while their spheres are no farther apart than the walls' reach
+// (SmoothJoint::wall_reach) and, with a dilation angle, tan(psi) times their walls' slide
+// (solve/cycle.cpp): the pairs across the joint are listed that far too, among the particles
+// that carry the joint's walls (their spheres within a radius of the surface at insertion).
 void add_dilated_joint_pairs(const Model& m, std::vector<IndexPair>& near) {
   const double tan_psi = std::tan(m.material.smooth_joint.dilation_angle);
-  if (!m.joint || !(tan_psi > 0.0)) return;
+  if (!m.joint || !(tan_psi > 0.0 || SmoothJoint::wall_reach > 0.0)) return;
   const Particles& p = m.particles;
   std::vector<uint32_t> wall;
   double moved = 0.0; // a pair's slide is at most the sum of its particles' displacements
+  double rmax = 0.0;
   for (uint32_t k = 0; k < p.size(); ++k) {
     if (p.side[k] == 0 || p.joint_distance[k] > 2.0 * p.r[k]) continue;
     wall.push_back(k);
     moved = std::max(moved, (p.x_ref[k] - p.x0[k]).norm());
+    rmax = std::max(rmax, p.r[k]);
   }
-  const double extra = 2.0 * moved * tan_psi;
+  const double extra = SmoothJoint::wall_reach * rmax + 2.0 * moved * tan_psi;
   if (wall.empty() || !(extra > 0.0)) return;
   std::vector<Vec3> x;
   std::vector<double> r;
