@@ -12,3 +12,10 @@ foreach(src ${RJ_TESTS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
                        ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
+
+# Script tests: the tools as a user runs them, with signals.
+add_test(NAME KillResume.Kill9AndSigtermThenResumeGiveTheUninterruptedFiles
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/kill-resume.sh ${CMAKE_BINARY_DIR}/bin
+                 ${CMAKE_BINARY_DIR}/test-work/kill-resume)
+set_tests_properties(KillResume.Kill9AndSigtermThenResumeGiveTheUninterruptedFiles
+                     PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1")

@@ -175,8 +175,7 @@ TEST(DirectShear, BreakableTeethAtHighNormalStressFallBelowPattonAndCrackOnTheFa
   RecordProperty("damping_over_work", std::to_string(e.damping / e.boundary_work));
   RecordProperty("friction_over_work", std::to_string(e.friction / e.boundary_work));
   RecordProperty("breakage_over_work", std::to_string(e.bond_breakage / e.boundary_work));
-  EXPECT_LT(std::abs(e.imbalance()), 0.02 * e.boundary_work)
-      << test::budget_terms(e);
+  EXPECT_LT(std::abs(e.imbalance()), 0.02 * e.boundary_work) << test::budget_terms(e);
   RecordProperty(
       "peak_over_patton",
       std::to_string(summary.peak_shear_stress / (summary.peak_normal_stress * std::tan(phi + i))));
@@ -355,9 +354,28 @@ TEST(DirectShear, ResumedRunEqualsTheUninterruptedOne) {
   ASSERT_TRUE(whole.finished);
   const ShearOutcome first = run_shear(o, base / "parts", {}, 3500); // stops mid-shear
   ASSERT_FALSE(first.finished);
-  ASSERT_TRUE(fs::exists(base / "parts" / "checkpoint.vtp"));
+  // The checkpoint is one unit: a state named by its step, and the progress that names it.
+  const nlohmann::json progress =
+      nlohmann::json::parse(read_file(base / "parts" / "checkpoint.json"));
+  const std::string state = progress.at("state").get<std::string>();
+  EXPECT_EQ(state, "checkpoint-" + std::to_string(first.stopped_at_step) + ".vtp");
+  EXPECT_EQ(load_model(base / "parts" / state).step, progress.at("step").get<int64_t>());
+  // A progress joined to a state of another step is refused, naming both steps.
+  fs::copy(base / "parts", base / "mismatch");
+  nlohmann::json wrong = progress;
+  wrong["step"] = progress.at("step").get<int64_t>() - 100;
+  write_file_atomic(base / "mismatch" / "checkpoint.json", wrong.dump());
+  try {
+    resume_shear(base / "mismatch");
+    ADD_FAILURE() << "a checkpoint of two steps was resumed";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("corrupt checkpoint (the progress is of step"),
+              std::string::npos)
+        << e.what();
+  }
   const ShearOutcome rest = resume_shear(base / "parts");
   ASSERT_TRUE(rest.finished);
+  EXPECT_FALSE(rest.finished_before);
   EXPECT_EQ(read_file(base / "whole" / "curve.csv"), read_file(base / "parts" / "curve.csv"));
   const Model a = load_model(base / "whole" / "final.vtp"),
               b = load_model(base / "parts" / "final.vtp");
@@ -373,8 +391,13 @@ TEST(DirectShear, ResumedRunEqualsTheUninterruptedOne) {
   EXPECT_EQ(ea, eb);
   EXPECT_GT(ea.at("boundary_work_j").get<double>(), 0.0);
   EXPECT_LT(std::abs(ea.at("relative_imbalance").get<double>()), 0.02);
-  EXPECT_FALSE(fs::exists(base / "parts" / "checkpoint.vtp"));
+  EXPECT_FALSE(fs::exists(base / "parts" / state));
+  EXPECT_FALSE(fs::exists(base / "parts" / "checkpoint.json"));
   EXPECT_TRUE(fs::exists(base / "parts" / "frames.pvd"));
+  // Resuming a finished run says so and changes nothing.
+  const ShearOutcome again = resume_shear(base / "parts");
+  EXPECT_TRUE(again.finished && again.finished_before);
+  EXPECT_EQ(read_file(base / "whole" / "curve.csv"), read_file(base / "parts" / "curve.csv"));
   fs::remove_all(base);
 }
 

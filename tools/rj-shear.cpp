@@ -6,6 +6,7 @@
 
 #include "common/cli.hpp"
 #include "model/units.hpp"
+#include "run/interrupt.hpp"
 #include "run/shear_run.hpp"
 
 int main(int argc, char** argv) {
@@ -68,12 +69,17 @@ int main(int argc, char** argv) {
       if (!quiet) rj::cli::info("rj-shear", s);
     };
 
+    rj::install_interrupt_handlers();
     rj::ShearOutcome outcome;
+    std::string dir;
     if (vm.count("resume")) {
       if (vm.count("specimen") || vm.count("normal-stress") || vm.count("output"))
         throw std::invalid_argument("--resume takes only the run directory (its options are kept "
                                     "in run.json)");
-      outcome = rj::resume_shear(vm["resume"].as<std::string>(), log, stop_after);
+      dir = vm["resume"].as<std::string>();
+      outcome = rj::resume_shear(dir, log, stop_after);
+      if (outcome.finished_before)
+        rj::cli::info("rj-shear", dir + " had finished already: nothing to resume");
     } else {
       if (!vm.count("specimen")) throw std::invalid_argument("no specimen file given");
       if (!vm.count("normal-stress")) throw std::invalid_argument("--normal-stress is required");
@@ -101,7 +107,17 @@ int main(int argc, char** argv) {
       if (vm.count("gap") && !(o.test.gap > 0.0))
         throw std::invalid_argument("--gap must be positive");
       if (o.test.rows < 2) throw std::invalid_argument("--rows must be at least 2");
-      outcome = rj::run_shear(o, vm["output"].as<std::string>(), log, stop_after);
+      dir = vm["output"].as<std::string>();
+      outcome = rj::run_shear(o, dir, log, stop_after);
+    }
+    if (outcome.interrupted_by != 0) {
+      const std::string where =
+          outcome.stopped_at_step > 0
+              ? "at step " + std::to_string(outcome.stopped_at_step) + ", checkpoint written"
+              : "between the runs of the series";
+      std::fprintf(stderr, "rj-shear: stopped by %s %s; continue with: rj-shear --resume %s\n",
+                   rj::signal_name(outcome.interrupted_by), where.c_str(), dir.c_str());
+      return 128 + outcome.interrupted_by;
     }
     if (!outcome.finished) return 75; // stopped with a checkpoint: resumable
     std::printf("%-14s %-16s %-16s %-16s %-12s %-8s %-8s\n", "sigma_n_MPa", "peak_tau_MPa",

@@ -1,14 +1,38 @@
 #include "io/atomic_file.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
-#include <unistd.h>
 
 namespace rj {
+
+namespace {
+
+// Closes a descriptor on every path out.
+struct Descriptor {
+  int fd = -1;
+  ~Descriptor() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+std::string error_text(int err) {
+  return std::strerror(err);
+}
+
+// Makes a rename in dir durable: without it a crash may bring back the old name's target.
+void sync_directory(const std::filesystem::path& dir) {
+  Descriptor d{::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)};
+  if (d.fd >= 0) ::fsync(d.fd); // some file systems cannot sync a directory: not an error
+}
+
+} // namespace
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes) {
   namespace fs = std::filesystem;
@@ -17,24 +41,39 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
   name += ".tmp.";
   name += std::to_string(::getpid());
   const fs::path tmp = path.parent_path() / name;
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::runtime_error("cannot write " + path.string() + " (disk full?)");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
+  auto fail = [&](const std::string& why) {
+    std::error_code ec;
     fs::remove(tmp, ec);
-    throw std::runtime_error("cannot rename temporary file onto " + path.string() + ": " +
-                             ec.message());
+    throw std::runtime_error("cannot write " + path.string() + ": " + why);
+  };
+  {
+    Descriptor out{::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644)};
+    if (out.fd < 0) {
+      const int err = errno;
+      throw std::runtime_error("cannot write " + path.string() + ": " + error_text(err));
+    }
+    size_t done = 0;
+    while (done < bytes.size()) {
+      const ssize_t n = ::write(out.fd, bytes.data() + done, bytes.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) fail(error_text(errno));
+      done += static_cast<size_t>(n);
+    }
+    // The data reach the disk before the name does: a crash leaves the old file or the new
+    // one, never a short one under the new name.
+    if (::fsync(out.fd) != 0) fail(error_text(errno));
+    const int fd = out.fd;
+    out.fd = -1;
+    if (::close(fd) != 0) fail(error_text(errno));
   }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw std::runtime_error("cannot rename a temporary file onto " + path.string() + ": " +
+                             error_text(err));
+  }
+  sync_directory(path.parent_path());
 }
 
 std::string read_file(const std::filesystem::path& path) {

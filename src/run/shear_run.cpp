@@ -12,6 +12,7 @@
 #include "io/paraview_export.hpp"
 #include "io/vtk_xml.hpp"
 #include "joint/joint_surface.hpp"
+#include "run/interrupt.hpp"
 
 namespace rj {
 
@@ -289,13 +290,58 @@ std::string duration(double seconds) {
   return buf;
 }
 
+std::string checkpoint_state_name(int64_t step) {
+  return "checkpoint-" + std::to_string(step) + ".vtp";
+}
+
+bool is_checkpoint_state(const std::string& name) {
+  return name.starts_with("checkpoint") && name.ends_with(".vtp");
+}
+
+// Removes the checkpoint states other than keep (all of them when keep is empty).
+void remove_checkpoint_states(const fs::path& dir, const std::string& keep) {
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (is_checkpoint_state(name) && name != keep) fs::remove(e.path(), ec);
+  }
+}
+
+// A process killed while writing leaves its temporary (io/atomic_file.cpp) behind.
+void remove_leftover_temporaries(const fs::path& dir) {
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.starts_with(".") && name.find(".tmp.") != std::string::npos) fs::remove(e.path(), ec);
+  }
+}
+
+// The state the progress names, checked to be of the progress's step. (A checkpoint of an
+// earlier version, without the name, is checkpoint.vtp.)
+Model load_checkpoint_state(const fs::path& dir, const json& progress, const fs::path& file) {
+  const std::string state =
+      progress.contains("state") ? progress["state"].get<std::string>() : "checkpoint.vtp";
+  if (state.find('/') != std::string::npos || !is_checkpoint_state(state))
+    throw std::runtime_error(file.string() + ": corrupt checkpoint (bad state name)");
+  if (!fs::exists(dir / state))
+    throw std::runtime_error(file.string() + ": corrupt checkpoint (its state " + state +
+                             " is missing)");
+  Model m = load_model(dir / state);
+  if (progress.contains("step") && progress["step"].get<int64_t>() != m.step)
+    throw std::runtime_error(file.string() + ": corrupt checkpoint (the progress is of step " +
+                             std::to_string(progress["step"].get<int64_t>()) + ", its state " +
+                             state + " of step " + std::to_string(m.step) + ")");
+  return m;
+}
+
 // Row index of each frame: frames + 1 of them, the first when shear begins.
 int frame_row(int f, int frames, int rows) {
   return static_cast<int>(std::lround(static_cast<double>(f) * (rows - 1) / frames));
 }
 
 struct Budget {
-  int64_t left = 0; // steps before stopping; <= 0: no limit
+  int64_t left = 0;             // steps before stopping; <= 0: no limit
+  int64_t stopped_at_step = -1; // the step of the checkpoint a stop left
   bool limited() const { return left > 0; }
 };
 
@@ -303,18 +349,19 @@ struct Budget {
 bool run_member(const fs::path& dir, const ShearRunOptions& o, Budget& budget, const ShearLog& log,
                 ShearSummary& out) {
   const DirectShear& spec = o.test;
-  const fs::path summary_file = dir / "summary.json", cp_state = dir / "checkpoint.vtp",
-                 cp_progress = dir / "checkpoint.json";
+  const fs::path summary_file = dir / "summary.json", cp_progress = dir / "checkpoint.json";
   if (fs::exists(summary_file)) {
     out = summary_from(read_json(summary_file), summary_file);
     return true;
   }
+  remove_leftover_temporaries(dir);
   Model m;
   ShearProgress s;
   const std::string tag = "sigma_n " + normal_stress_dir_name(spec.normal_stress) + ": ";
   if (fs::exists(cp_progress)) {
-    s = progress_from(read_json(cp_progress), cp_progress);
-    m = load_model(cp_state);
+    const json progress = read_json(cp_progress);
+    s = progress_from(progress, cp_progress);
+    m = load_checkpoint_state(dir, progress, cp_progress);
     if (log) log(tag + "resuming at step " + std::to_string(m.step));
   } else {
     m = load_model(o.specimen);
@@ -323,9 +370,17 @@ bool run_member(const fs::path& dir, const ShearRunOptions& o, Budget& budget, c
     if (log) log(tag + "consolidating");
   }
 
+  // One atomic unit: the state under a name that carries its step, then the progress that
+  // names it, last; a crash between the two leaves the previous pair whole. Then the states
+  // that no progress names any more go.
   auto checkpoint = [&] {
-    save_model(cp_state, m);
-    write_json(cp_progress, progress_json(s));
+    const std::string state = checkpoint_state_name(m.step);
+    save_model(dir / state, m);
+    json progress = progress_json(s);
+    progress["state"] = state;
+    progress["step"] = m.step;
+    write_json(cp_progress, progress);
+    remove_checkpoint_states(dir, state);
     write_file_atomic(dir / "curve.csv", curve_csv(s.rows));
   };
   auto write_frame = [&](int f) {
@@ -395,7 +450,7 @@ bool run_member(const fs::path& dir, const ShearRunOptions& o, Budget& budget, c
       }
       log(tag + line);
     }
-    if (budget.limited() && --budget.left == 0) {
+    if ((budget.limited() && --budget.left == 0) || interrupt_signal() != 0) {
       stopped = true;
       return false;
     }
@@ -409,15 +464,17 @@ bool run_member(const fs::path& dir, const ShearRunOptions& o, Budget& budget, c
   }
   if (stopped && s.phase != ShearProgress::Phase::done) {
     checkpoint();
-    if (log) log(tag + "stopped at step " + std::to_string(m.step) + "; continue with --resume");
+    budget.stopped_at_step = m.step;
+    if (log && interrupt_signal() == 0)
+      log(tag + "stopped at step " + std::to_string(m.step) + "; continue with --resume");
     return false;
   }
   out = summarize_shear(s.rows, spec);
   write_file_atomic(dir / "curve.csv", curve_csv(s.rows));
   save_model(dir / "final.vtp", m);
   write_json(summary_file, summary_json(out, o, s, joint_area_of(m), m.energy));
-  fs::remove(cp_state);
   fs::remove(cp_progress);
+  remove_checkpoint_states(dir, "");
   return true;
 }
 
@@ -446,7 +503,7 @@ ShearOutcome run_dir(const fs::path& dir, const ShearRunOptions& o, const ShearL
   ShearOutcome outcome;
   const bool series = o.normal_stresses.size() > 1;
   std::vector<std::string> names;
-  for (double sn : o.normal_stresses) {
+  for (const double& sn : o.normal_stresses) {
     ShearRunOptions one = o;
     one.test.normal_stress = sn;
     one.normal_stresses = {sn};
@@ -457,9 +514,13 @@ ShearOutcome run_dir(const fs::path& dir, const ShearRunOptions& o, const ShearL
       write_json(member / "run.json", options_json(one, false));
     }
     ShearSummary summary;
-    if (!run_member(member, one, budget, log, summary)) return outcome;
-    outcome.summaries.push_back(summary);
-    names.push_back(name);
+    const bool done = run_member(member, one, budget, log, summary);
+    if (done) outcome.summaries.push_back(summary), names.push_back(name);
+    if (!done || (interrupt_signal() != 0 && &sn != &o.normal_stresses.back())) {
+      outcome.interrupted_by = interrupt_signal();
+      outcome.stopped_at_step = done ? 0 : budget.stopped_at_step;
+      return outcome;
+    }
   }
   if (series) write_file_atomic(dir / "series.csv", series_csv(outcome.summaries, names));
   outcome.finished = true;
@@ -514,7 +575,14 @@ ShearOutcome resume_shear(const fs::path& dir, const ShearLog& log, int64_t stop
   if (!fs::exists(file))
     throw std::runtime_error(dir.string() + ": not a run directory (no run.json)");
   const ShearRunOptions o = options_from(read_json(file), file);
-  return run_dir(dir, o, log, stop_after_steps);
+  const bool series = o.normal_stresses.size() > 1;
+  bool finished = !series || fs::exists(dir / "series.csv");
+  for (double sn : o.normal_stresses)
+    finished =
+        finished && fs::exists(dir / (series ? normal_stress_dir_name(sn) : ".") / "summary.json");
+  ShearOutcome outcome = run_dir(dir, o, log, stop_after_steps);
+  outcome.finished_before = finished;
+  return outcome;
 }
 
 } // namespace rj

@@ -3,9 +3,9 @@
 // to resume from, and series over several normal stresses. What rj-shear does, as a library.
 //
 // A run directory holds run.json (the options), curve.csv, summary.json, final.vtp (the state
-// at the end), frames/frame_NNNN.vtp with frames.pvd, and while running checkpoint.vtp and
-// checkpoint.json. A series directory holds run.json, one run directory per normal stress
-// (named by it, e.g. 5MPa/) and series.csv.
+// at the end), frames/frame_NNNN.vtp with frames.pvd, and while running checkpoint-STEP.vtp and
+// checkpoint.json, which names it. A series directory holds run.json, one run directory per normal
+// stress (named by it, e.g. 5MPa/) and series.csv.
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -30,6 +30,9 @@ using ShearLog = std::function<void(const std::string&)>;
 struct ShearOutcome {
   bool finished = false;               // false: stopped early, resumable
   std::vector<ShearSummary> summaries; // of the finished runs, in the order of the stresses
+  int interrupted_by = 0;              // the signal that stopped it (run/interrupt.hpp), or 0
+  int64_t stopped_at_step = -1;        // the step of the checkpoint it left; 0 between runs
+  bool finished_before = false;        // a resumed run that had finished already
 };
 
 // Runs the test or series into dir (created; refused when it holds a run already). With
