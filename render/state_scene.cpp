@@ -80,11 +80,23 @@ std::vector<double> cell_values(const vtk::PolyData& state, const vtk::CellArray
   return out;
 }
 
-void check_cells(const vtk::CellArray& cells, size_t points, const char* kind) {
+// min_points: the fewest points a cell of this kind can be drawn with. The VTK reader accepts
+// empty cells (an offset equal to the previous one), and the colouring reads each polygon's
+// first point, so a polygon the mesh cannot draw is refused here, before anything indexes it.
+// first_cell: the index of the first cell of this kind in the file's cell order (verts, lines,
+// polys), which is the index ParaView shows.
+void check_cells(const vtk::CellArray& cells, size_t points, const char* kind, int64_t min_points,
+                 size_t first_cell) {
   int64_t begin = 0;
-  for (int64_t end : cells.offsets) {
+  for (size_t k = 0; k < cells.offsets.size(); ++k) {
+    const int64_t end = cells.offsets[k];
     if (end < begin || end > static_cast<int64_t>(cells.connectivity.size()))
       throw std::runtime_error(std::string(kind) + " offsets do not match their connectivity");
+    if (end - begin < min_points)
+      throw std::runtime_error(std::string(kind) + " " + std::to_string(k) + " (cell " +
+                               std::to_string(first_cell + k) + " of the file) has " +
+                               std::to_string(end - begin) + " points; a " + kind +
+                               " needs at least " + std::to_string(min_points));
     begin = end;
   }
   for (int64_t id : cells.connectivity)
@@ -407,8 +419,10 @@ Scene state_scene(const vtk::PolyData& state, const StateColouring& colouring) {
     throw std::runtime_error("nothing to draw: no particles (points with radius_m), lines or "
                              "polygons (the file has point arrays: " +
                              names(state.point_data) + ")");
-  check_cells(state.polys, n, "polygon");
-  check_cells(state.lines, n, "line");
+  check_cells(state.polys, n, "polygon", 3, state.verts.size() + state.lines.size());
+  // A line of fewer than 2 points has no segment: it is drawn as nothing, and its cell value
+  // (NaN when empty) colours nothing.
+  check_cells(state.lines, n, "line", 0, state.verts.size());
 
   const std::string& by = colouring.by;
   const bool mapped = by != "side" && by != "none";
@@ -501,7 +515,8 @@ Scene state_scene(const vtk::PolyData& state, const StateColouring& colouring) {
       spheres.colours.resize(n);
       for (size_t i = 0; i < n; ++i) spheres.colours[i] = note(side[i]);
     }
-    // Polygons and segments take their first point's side: sides are labelled per point.
+    // Polygons and segments take their first point's side: sides are labelled per point
+    // (check_cells saw to it that every polygon has one).
     if (has_polygons) {
       int64_t begin = 0;
       for (int64_t end : mesh.offsets) {

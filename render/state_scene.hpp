@@ -58,7 +58,8 @@ std::vector<double> scalar_values(const vtk::DataArray& array);
 // Spheres for the points when the file has a radius_m point array, a mesh for its polygons
 // and segments for its lines. Throws std::runtime_error naming the array when the colouring
 // array is missing or has the wrong size, for non-positive or non-finite radii, for cell
-// indices out of range, and when the file has nothing to draw.
+// indices out of range, for a polygon of fewer than 3 points (naming it), and when the file
+// has nothing to draw. Lines of fewer than 2 points draw nothing.
 Scene state_scene(const vtk::PolyData& state, const StateColouring& colouring);
 
 } // namespace rj::render

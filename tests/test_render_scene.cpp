@@ -1,13 +1,16 @@
-// The scene layer without drawing: validation, bounds, sections, colour maps, cameras and the
-// scale bar's length and label.
+// The scene layer without drawing: validation, bounds, sections, colour maps, cameras, the
+// scale bar's length and label, and the cells of a state file that cannot be drawn.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "render/annotations.hpp"
 #include "render/camera.hpp"
 #include "render/colormap.hpp"
 #include "render/scene.hpp"
+#include "render/state_scene.hpp"
 
 using namespace rj::render;
 
@@ -130,4 +133,66 @@ TEST(RenderScene, ScaleLengthIsRoundAndLabelled) {
   EXPECT_EQ(format_length(1.5), "1.5 m");
   EXPECT_EQ(text_colour_on({0, 0, 0}), (Rgb{255, 255, 255}));
   EXPECT_EQ(text_colour_on({255, 255, 255}), (Rgb{0, 0, 0}));
+}
+
+// Two triangles of a unit square at z = 0, with the point array "side" and a polyline.
+rj::vtk::PolyData square_with_sides() {
+  rj::vtk::PolyData d;
+  d.points = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+  d.polys.connectivity = {0, 1, 2, 0, 2, 3};
+  d.polys.offsets = {3, 6};
+  d.point_data.push_back({"side", 1, std::vector<double>{-1, -1, 1, 1}});
+  return d;
+}
+
+std::string state_scene_error(const rj::vtk::PolyData& d, const std::string& by) {
+  try {
+    state_scene(d, {by, std::nullopt});
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The VTK reader accepts an empty cell (an offset equal to the previous one). An empty last
+// polygon made the side colouring read its first point one past the end of the connectivity.
+TEST(RenderScene, PolygonOfFewerThanThreePointsIsRefusedByIndex) {
+  rj::vtk::PolyData d = square_with_sides();
+  ASSERT_EQ(state_scene(d, {"side", std::nullopt}).meshes.at(0).polygon_count(), 2u);
+  d.polys.offsets.push_back(6);
+  const std::string expected = "polygon 2 (cell 2 of the file) has 0 points; a polygon needs at "
+                               "least 3";
+  for (const char* by : {"side", "none", "side_mean"}) {
+    rj::vtk::PolyData c = d;
+    c.cell_data.push_back({"side_mean", 1, std::vector<double>{-1, 1, 0}});
+    EXPECT_EQ(state_scene_error(c, by), expected) << by;
+  }
+  // Two points, after a line cell: the index counts the file's cells in order.
+  d = square_with_sides();
+  d.lines.connectivity = {0, 1};
+  d.lines.offsets = {2};
+  d.polys.connectivity = {0, 1, 2, 0, 2};
+  d.polys.offsets = {3, 5};
+  EXPECT_EQ(state_scene_error(d, "side"),
+            "polygon 1 (cell 2 of the file) has 2 points; a polygon needs at least 3");
+}
+
+// An empty or one-point line has no segment: it is drawn as nothing, whatever the colouring.
+TEST(RenderScene, LinesOfFewerThanTwoPointsDrawNothing) {
+  rj::vtk::PolyData d = square_with_sides();
+  d.lines.connectivity = {0, 1, 2, 3};
+  d.lines.offsets = {0, 3, 3, 4}; // empty, two segments, empty, one point
+  d.point_data.push_back({"height", 1, std::vector<double>{0, 1, 2, 3}});
+  for (const char* by : {"side", "none", "height"}) {
+    const Scene s = state_scene(d, {by, std::nullopt});
+    ASSERT_EQ(s.lines.size(), 1u) << by;
+    EXPECT_EQ(s.lines[0].segments, (std::vector<std::array<int64_t, 2>>{{0, 1}, {1, 2}})) << by;
+    EXPECT_NO_THROW(s.validate()) << by;
+  }
+  // Both segments take the colour of their line (the mean of its points), not of its
+  // neighbours in the file, whose means are NaN or another value.
+  const Scene s = state_scene(d, {"height", std::nullopt});
+  ASSERT_EQ(s.lines[0].colours.size(), 2u);
+  EXPECT_EQ(s.lines[0].colours[0], s.lines[0].colours[1]);
+  EXPECT_NE(s.lines[0].colours[0], Colormap::nan_colour());
 }
