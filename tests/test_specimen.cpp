@@ -7,11 +7,15 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <omp.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include "common/json_number.hpp"
 #include "io/atomic_file.hpp"
 #include "io/material_file.hpp"
+#include "io/model_state.hpp"
 #include "procedure/calibration.hpp"
 #include "procedure/lab_tests.hpp"
 #include "procedure/specimen.hpp"
@@ -276,6 +280,132 @@ TEST(Tools, BadMaterialFileGivesOneLine) {
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1);
   EXPECT_FALSE(std::filesystem::exists(dir / "s.vtp"));
   std::filesystem::remove_all(dir);
+}
+
+// A temporary directory per test, and the tools run in it on one thread.
+struct ToolDir {
+  std::filesystem::path path;
+  ToolDir() {
+    path = std::filesystem::temp_directory_path() /
+           ("rj_spec_tool_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(path);
+  }
+  ~ToolDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  struct Run {
+    int code;
+    std::string out, err;
+  };
+  Run run(const std::string& tool, const std::string& args) const {
+    const std::string cmd = "cd '" + path.string() + "' && OMP_NUM_THREADS=1 " RJ_BIN_DIR "/" +
+                            tool + " " + args + " > '" + (path / "stdout.txt").string() + "' 2> '" +
+                            (path / "stderr.txt").string() + "'";
+    const int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(path / "stdout.txt"),
+            read_file(path / "stderr.txt")};
+  }
+};
+
+std::vector<std::string> keys_of(const nlohmann::ordered_json& j) {
+  std::vector<std::string> keys;
+  for (const auto& item : j.items()) keys.push_back(item.key());
+  return keys;
+}
+
+// The summary was printed into fixed buffers: a joint path of a few hundred characters was cut
+// (and the JSON with it). It must come back whole, with every key in its order.
+TEST(Tools, SpecimenSummaryKeepsALongJointPath) {
+  const ToolDir dir;
+  std::filesystem::path deep = dir.path;
+  for (char c : {'a', 'b', 'c'}) deep /= std::string(200, c);
+  std::filesystem::create_directories(deep);
+  const std::filesystem::path joint = deep / ("joint-" + std::string(100, 'j') + ".vtp");
+  ASSERT_GT(joint.string().size(), 600u);
+  const auto made = dir.run("rj-import", "--synthetic planar --size 10mm,10mm --resolution 1mm "
+                                         "-o '" +
+                                             joint.string() + "'");
+  ASSERT_EQ(made.code, 0) << made.err;
+  const auto r = dir.run("rj-specimen", "--shape box --size 4mm,4mm,4mm --rmin 0.4mm "
+                                        "--material " +
+                                            sample_material + " --joint '" + joint.string() +
+                                            "' -q -o s.vtp --summary s.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(read_file(dir.path / "s.json"));
+  EXPECT_EQ(keys_of(j), (std::vector<std::string>{"shape",
+                                                  "size_m",
+                                                  "rmin_m",
+                                                  "ratio",
+                                                  "seed",
+                                                  "particles",
+                                                  "porosity",
+                                                  "bulk_porosity",
+                                                  "target_porosity",
+                                                  "coordination",
+                                                  "contact_coordination",
+                                                  "bonds",
+                                                  "floaters_removed",
+                                                  "locked_in_stress_pa",
+                                                  "target_isotropic_stress_pa",
+                                                  "max_bond_gap_m",
+                                                  "bond_gap_tolerance_m",
+                                                  "steps",
+                                                  "genesis_s",
+                                                  "joint",
+                                                  "joint_offset_m",
+                                                  "joint_bonded",
+                                                  "smooth_joints",
+                                                  "bonded_smooth_joints",
+                                                  "bonds_replaced",
+                                                  "joint_area_m2",
+                                                  "particles_above",
+                                                  "particles_below"}));
+  EXPECT_EQ(j.at("joint"), joint.string());
+  const Model m = load_model(dir.path / "s.vtp");
+  ASSERT_TRUE(j.at("particles").is_number_unsigned());
+  EXPECT_GT(j.at("particles").get<size_t>(), 0u);
+  EXPECT_EQ(j.at("particles").get<size_t>(), m.particles.size());
+  EXPECT_EQ(j.at("particles_above").get<size_t>() + j.at("particles_below").get<size_t>(),
+            m.particles.size());
+  EXPECT_EQ(j.at("shape"), "box");
+  EXPECT_EQ(j.at("rmin_m"), 0.0004);
+  // At the precision it has always had: 0.36 as "%.6f" prints it.
+  EXPECT_EQ(j.at("target_porosity"), 0.36);
+}
+
+// The tools' JSON keeps the digits printf gave it, and stays JSON where printf wrote "nan".
+TEST(Tools, JsonNumbersKeepTheirPrintfDigits) {
+  using cli::printed;
+  const nlohmann::ordered_json j = {
+      {"fixed", printed(0.36000000000000004, 6, std::chars_format::fixed)},
+      {"seconds", printed(12.3456789, 3, std::chars_format::fixed)},
+      {"general", printed(1295012.3, 4)},
+      {"small", printed(1.99018e-4 + 1e-15, 6)},
+      {"nan", printed(std::nan(""), 6)},
+      {"inf", printed(HUGE_VAL, 6, std::chars_format::fixed)}};
+  EXPECT_EQ(j.dump(), "{\"fixed\":0.36,\"seconds\":12.346,\"general\":1295000.0,"
+                      "\"small\":0.000199018,\"nan\":null,\"inf\":null}");
+}
+
+// rj-bench printed its JSON line with printf: it must parse, one line, keys in their order.
+TEST(Tools, BenchPrintsOneJsonLine) {
+  const ToolDir dir;
+  const auto r = dir.run("rj-bench", "--particles 100 --steps 5 -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(r.out);
+  EXPECT_EQ(keys_of(j), (std::vector<std::string>{"particles", "bonds_per_particle", "coordination",
+                                                  "pairs_per_particle", "steps", "threads",
+                                                  "genesis_s", "wall_s", "particle_steps_per_s",
+                                                  "peak_rss_bytes", "baseline_rss_bytes",
+                                                  "loop_peak_rss_bytes", "loop_bytes_per_particle",
+                                                  "neighbor_builds", "cracks", "axial_stress_pa"}));
+  EXPECT_GT(j.at("particles").get<size_t>(), 50u);
+  EXPECT_EQ(j.at("steps"), 5);
+  EXPECT_EQ(j.at("threads"), 1);
+  EXPECT_GT(j.at("bonds_per_particle").get<double>(), 1.0);
 }
 
 } // namespace

@@ -1,13 +1,15 @@
 // rj-bench: times the solver on a bonded dense packing under uniaxial compression and prints
 // one JSON line.
+#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <malloc.h>
+#include <nlohmann/json.hpp>
 #include <string>
-#include <iostream>
 #include <sys/resource.h>
 
 #include "common/cli.hpp"
+#include "common/json_number.hpp"
 #include "procedure/benchmark.hpp"
 
 namespace {
@@ -30,15 +32,15 @@ int main(int argc, char** argv) {
     po::options_description opts("rj-bench options");
     opts.add_options()("particles", po::value<size_t>()->default_value(20000),
                        "number of particles in the packing (about; floaters are removed)")(
-        "steps", po::value<long>()->default_value(2000), "timed compression steps")(
-        "threads", po::value<int>()->default_value(0), "OpenMP threads (0: OMP_NUM_THREADS or all cores)")(
+        "steps", po::value<long>()->default_value(2000),
+        "timed compression steps")("threads", po::value<int>()->default_value(0),
+                                   "OpenMP threads (0: OMP_NUM_THREADS or all cores)")(
         "bond-gap", po::value<double>()->default_value(0.6),
         "bonding gap tolerance as a fraction of the smallest radius (sets the coordination)")(
         "seed", po::value<unsigned long>()->default_value(1), "random seed of the packing")(
         "packing", po::value<std::string>(),
         "state file (.vtp) of the bonded packing: loaded if it exists, else made and saved there "
-        "(repeated runs skip the genesis)")(
-        "quiet,q", "no progress on stderr");
+        "(repeated runs skip the genesis)")("quiet,q", "no progress on stderr");
     po::variables_map vm;
     if (!rj::cli::parse(argc, argv, "rj-bench",
                         "rj-bench [--particles N] [--steps S] [--threads T]\n"
@@ -70,18 +72,28 @@ int main(int argc, char** argv) {
     getrusage(RUSAGE_SELF, &usage);
     const long rss = usage.ru_maxrss * 1024L;
     const long loop_rss = status_bytes("VmHWM");
-    std::printf("{\"particles\": %zu, \"bonds_per_particle\": %.4f, \"coordination\": %.3f, "
-                "\"pairs_per_particle\": %.3f, \"steps\": %ld, \"threads\": %d, \"genesis_s\": %.3f, "
-                "\"wall_s\": %.4f, \"particle_steps_per_s\": %.4g, \"peak_rss_bytes\": %ld, "
-                "\"baseline_rss_bytes\": %ld, \"loop_peak_rss_bytes\": %ld, "
-                "\"loop_bytes_per_particle\": %.1f, "
-                "\"neighbor_builds\": %ld, \"cracks\": %zu, "
-                "\"axial_stress_pa\": %.5g}\n",
-                r.particles, r.bonds_per_particle, r.coordination, r.pairs_per_particle,
-                static_cast<long>(r.steps), r.threads, r.genesis_s, r.wall_s,
-                r.particle_steps_per_s, rss, baseline_rss, loop_rss,
-                static_cast<double>(loop_rss - baseline_rss) / r.particles,
-                static_cast<long>(r.neighbor_builds), r.cracks, r.axial_stress_pa);
+    // The keys in the order they have always had; numbers at their former printf precision.
+    using rj::cli::printed;
+    constexpr auto fixed = std::chars_format::fixed;
+    nlohmann::ordered_json j;
+    j["particles"] = r.particles;
+    j["bonds_per_particle"] = printed(r.bonds_per_particle, 4, fixed);
+    j["coordination"] = printed(r.coordination, 3, fixed);
+    j["pairs_per_particle"] = printed(r.pairs_per_particle, 3, fixed);
+    j["steps"] = r.steps;
+    j["threads"] = r.threads;
+    j["genesis_s"] = printed(r.genesis_s, 3, fixed);
+    j["wall_s"] = printed(r.wall_s, 4, fixed);
+    j["particle_steps_per_s"] = printed(r.particle_steps_per_s, 4);
+    j["peak_rss_bytes"] = rss;
+    j["baseline_rss_bytes"] = baseline_rss;
+    j["loop_peak_rss_bytes"] = loop_rss;
+    j["loop_bytes_per_particle"] =
+        printed(static_cast<double>(loop_rss - baseline_rss) / r.particles, 1, fixed);
+    j["neighbor_builds"] = r.neighbor_builds;
+    j["cracks"] = r.cracks;
+    j["axial_stress_pa"] = printed(r.axial_stress_pa, 5);
+    std::fputs((j.dump() + "\n").c_str(), stdout);
     return 0;
   });
 }

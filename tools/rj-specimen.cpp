@@ -1,5 +1,6 @@
 // rj-specimen: a bonded-particle rock specimen (box, cylinder or disc) from a material file,
 // saved as a model state, with a JSON summary of its genesis.
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -7,6 +8,7 @@
 #include <sstream>
 
 #include "common/cli.hpp"
+#include "common/json_number.hpp"
 #include "io/atomic_file.hpp"
 #include "io/material_file.hpp"
 #include "io/model_state.hpp"
@@ -124,36 +126,48 @@ int main(int argc, char** argv) {
         rj::cli::info("rj-specimen", msg.str());
       }
     }
-    char joint_json[512] = "";
-    if (with_joint)
-      std::snprintf(joint_json, sizeof joint_json,
-                    ", \"joint\": %s, \"joint_offset_m\": %.9g, \"joint_bonded\": %s, "
-                    "\"smooth_joints\": %zu, \"bonded_smooth_joints\": %zu, "
-                    "\"bonds_replaced\": %zu, \"joint_area_m2\": %.9g, "
-                    "\"particles_above\": %zu, \"particles_below\": %zu",
-                    nlohmann::json(vm["joint"].as<std::string>()).dump().c_str(), insertion.offset,
-                    insertion.bonded ? "true" : "false", jr.smooth_joints, jr.bonded_joints,
-                    jr.bonds_replaced, jr.joint_area_m2, jr.particles_above, jr.particles_below);
-    char json[2048];
-    std::snprintf(
-        json, sizeof json,
-        "{\"shape\": \"%s\", \"size_m\": [%.9g, %.9g, %.9g], \"rmin_m\": %.9g, \"ratio\": %.6g, "
-        "\"seed\": %lu, \"particles\": %zu, \"porosity\": %.6f, \"bulk_porosity\": %.6f, "
-        "\"target_porosity\": %.6f, "
-        "\"coordination\": %.4f, \"contact_coordination\": %.4f, \"bonds\": %zu, "
-        "\"floaters_removed\": %zu, \"locked_in_stress_pa\": %.6g, "
-        "\"target_isotropic_stress_pa\": %.6g, \"max_bond_gap_m\": %.6g, "
-        "\"bond_gap_tolerance_m\": %.6g, \"steps\": %ld, \"genesis_s\": %.3f%s}\n",
-        rj::shape_name(spec.shape), spec.size.x(), spec.size.y(), spec.size.z(), spec.rmin,
-        spec.ratio, static_cast<unsigned long>(spec.seed), r.particles, r.porosity, r.bulk_porosity,
-        spec.porosity, r.coordination, r.contact_coordination, r.bonds, r.floaters_removed,
-        r.locked_in_stress_pa, spec.isotropic_stress, r.max_bond_gap, spec.bond_gap * spec.rmin,
-        static_cast<long>(r.steps), r.genesis_s, joint_json);
+    // The keys in the order they have always had; numbers at their former printf precision.
+    using rj::cli::printed;
+    constexpr auto fixed = std::chars_format::fixed;
+    nlohmann::ordered_json j;
+    j["shape"] = rj::shape_name(spec.shape);
+    j["size_m"] = {printed(spec.size.x(), 9), printed(spec.size.y(), 9), printed(spec.size.z(), 9)};
+    j["rmin_m"] = printed(spec.rmin, 9);
+    j["ratio"] = printed(spec.ratio, 6);
+    j["seed"] = spec.seed;
+    j["particles"] = r.particles;
+    j["porosity"] = printed(r.porosity, 6, fixed);
+    j["bulk_porosity"] = printed(r.bulk_porosity, 6, fixed);
+    j["target_porosity"] = printed(spec.porosity, 6, fixed);
+    j["coordination"] = printed(r.coordination, 4, fixed);
+    j["contact_coordination"] = printed(r.contact_coordination, 4, fixed);
+    j["bonds"] = r.bonds;
+    j["floaters_removed"] = r.floaters_removed;
+    j["locked_in_stress_pa"] = printed(r.locked_in_stress_pa, 6);
+    j["target_isotropic_stress_pa"] = printed(spec.isotropic_stress, 6);
+    j["max_bond_gap_m"] = printed(r.max_bond_gap, 6);
+    j["bond_gap_tolerance_m"] = printed(spec.bond_gap * spec.rmin, 6);
+    j["steps"] = r.steps;
+    j["genesis_s"] = printed(r.genesis_s, 3, fixed);
+    if (with_joint) {
+      j["joint"] = vm["joint"].as<std::string>();
+      j["joint_offset_m"] = printed(insertion.offset, 9);
+      j["joint_bonded"] = insertion.bonded;
+      j["smooth_joints"] = jr.smooth_joints;
+      j["bonded_smooth_joints"] = jr.bonded_joints;
+      j["bonds_replaced"] = jr.bonds_replaced;
+      j["joint_area_m2"] = printed(jr.joint_area_m2, 9);
+      j["particles_above"] = jr.particles_above;
+      j["particles_below"] = jr.particles_below;
+    }
+    // A path that is not UTF-8 (Linux allows any bytes) gets U+FFFD for its bad bytes rather
+    // than failing after the whole genesis: the summary stays valid JSON.
+    const std::string json = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
     rj::save_specimen(vm["output"].as<std::string>(), m, spec);
     if (vm.count("summary"))
       rj::write_file_atomic(vm["summary"].as<std::string>(), json);
     else
-      std::fputs(json, stdout);
+      std::fputs(json.c_str(), stdout);
     return 0;
   });
 }
