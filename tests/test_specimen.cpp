@@ -18,6 +18,7 @@
 #include "io/model_state.hpp"
 #include "procedure/calibration.hpp"
 #include "procedure/lab_tests.hpp"
+#include "procedure/pack.hpp"
 #include "procedure/specimen.hpp"
 #include "solve/balance.hpp"
 
@@ -406,6 +407,38 @@ TEST(Tools, BenchPrintsOneJsonLine) {
   EXPECT_EQ(j.at("steps"), 5);
   EXPECT_EQ(j.at("threads"), 1);
   EXPECT_GT(j.at("bonds_per_particle").get<double>(), 1.0);
+}
+
+// The material file, the packing and rj-specimen accepted different porosities (0.2-0.6,
+// 0.2-0.9, 0.2-0.6): one bound now (the targets the genesis can jam, pack.hpp), one wording.
+TEST(Tools, PorosityBoundsAgreeEverywhere) {
+  const std::string good = read_file(sample_material);
+  auto with_porosity = [&](const std::string& n) {
+    std::string text = good;
+    text.replace(text.find("porosity = 0.36"), 15, "porosity = " + n);
+    return text;
+  };
+  for (const char* n : {"0.7", "0.4", "0.2"})
+    EXPECT_EQ(message_of(with_porosity(n)),
+              std::string("m.ini: genesis.porosity must lie between 0.2 and 0.4, not ") + n);
+  EXPECT_EQ(message_of(with_porosity("0.39")), "");
+  EXPECT_EQ(message_of(with_porosity("0.21")), "");
+
+  BoxPacking pack;
+  pack.porosity = 0.7;
+  try {
+    pack_box(read_material_file(sample_material).material, pack);
+    ADD_FAILURE() << "pack_box accepted porosity 0.7";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "packing: porosity must lie between 0.2 and 0.4, not 0.7");
+  }
+
+  const ToolDir dir;
+  const auto r = dir.run("rj-specimen", "--shape box --size 4mm,4mm,4mm --rmin 0.4mm --material " +
+                                            sample_material + " --porosity 0.7 -o s.vtp");
+  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(r.err, "rj-specimen: error: --porosity must lie between 0.2 and 0.4, not 0.7\n");
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "s.vtp"));
 }
 
 } // namespace

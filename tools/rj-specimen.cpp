@@ -13,6 +13,7 @@
 #include "io/material_file.hpp"
 #include "io/model_state.hpp"
 #include "joint/insert_joint.hpp"
+#include "procedure/pack.hpp"
 #include "procedure/specimen.hpp"
 #include "procedure/specimen_file.hpp"
 #include "surface/import.hpp"
@@ -87,8 +88,8 @@ int main(int argc, char** argv) {
     if (vm.count("isotropic-stress"))
       spec.isotropic_stress = rj::cli::quantity(vm, "isotropic-stress", rj::Dimension::stress);
     if (!(spec.ratio >= 1.0)) throw std::invalid_argument("--ratio must be at least 1");
-    if (!(spec.porosity > 0.2 && spec.porosity < 0.6))
-      throw std::invalid_argument("--porosity must lie between 0.2 and 0.6");
+    if (!rj::porosity_in_bounds(spec.porosity))
+      throw std::invalid_argument(rj::porosity_bounds_message("--porosity", spec.porosity));
     if (!(spec.isotropic_stress > 0.0))
       throw std::invalid_argument("--isotropic-stress must be positive");
     const int threads = vm["threads"].as<int>();

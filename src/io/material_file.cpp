@@ -13,6 +13,7 @@
 
 #include "io/atomic_file.hpp"
 #include "model/units.hpp"
+#include "procedure/pack.hpp"
 
 namespace rj {
 namespace {
@@ -371,8 +372,8 @@ MaterialFile parse_material_text(const std::string& text, const std::string& wha
     throw std::runtime_error(what + ": bond.friction_angle must lie in [0, 90) deg");
   if (!(t.damping >= 0.0 && t.damping < 1.0))
     throw std::runtime_error(what + ": solver.damping must lie in [0, 1)");
-  if (!(m.porosity > 0.2 && m.porosity < 0.6))
-    throw std::runtime_error(what + ": genesis.porosity must lie between 0.2 and 0.6");
+  if (!porosity_in_bounds(m.porosity))
+    throw std::runtime_error(porosity_bounds_message(what + ": genesis.porosity", m.porosity));
   require_positive(what, "genesis.isotropic_stress", m.isotropic_stress);
   require_positive(what, "genesis.bond_gap", m.bond_gap_ratio);
   const SmoothJointProperties& j = t.smooth_joint;

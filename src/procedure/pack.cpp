@@ -21,6 +21,14 @@ double mean_wall_stress(const Model& m) {
   return sum / static_cast<double>(m.walls.size());
 }
 
+std::string porosity_bounds_message(const std::string& name, double porosity) {
+  std::ostringstream msg;
+  msg.precision(10); // a value just past a bound must not read as the bound
+  msg << name << " must lie between " << kPorosityBounds.first << " and " << kPorosityBounds.second
+      << ", not " << porosity;
+  return msg.str();
+}
+
 double mean_sphere_volume(double rmin, double rmax) {
   // E[r^3] for r uniform on [rmin, rmax].
   const double er3 = rmax > rmin ? (std::pow(rmax, 4) - std::pow(rmin, 4)) / (4.0 * (rmax - rmin))
@@ -132,8 +140,8 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
                const Progress& progress) {
   if (!(spec.rmin > 0.0) || !(spec.ratio >= 1.0))
     throw std::invalid_argument("packing: rmin must be positive and the radius ratio at least 1");
-  if (!(spec.porosity > 0.2 && spec.porosity < 0.9))
-    throw std::invalid_argument("packing: porosity must lie between 0.2 and 0.9");
+  if (!porosity_in_bounds(spec.porosity))
+    throw std::invalid_argument(porosity_bounds_message("packing: porosity", spec.porosity));
   if (!(spec.initial_scale > 0.0 && spec.initial_scale <= 1.0))
     throw std::invalid_argument("packing: the initial radius scale must lie in (0, 1]");
   const double rmax = spec.rmin * spec.ratio;
