@@ -28,6 +28,18 @@ SurfaceLocator::SurfaceLocator(const TriangleMesh& mesh, double cells_per_triang
   nx_ = std::max<size_t>(1, static_cast<size_t>(std::ceil((lx + 2 * margin) / cell_)));
   ny_ = std::max<size_t>(1, static_cast<size_t>(std::ceil((ly + 2 * margin) / cell_)));
 
+  plan_.reserve(mesh.triangle_count());
+  for (uint32_t t = 0; t < static_cast<uint32_t>(mesh.triangle_count()); ++t) {
+    const Eigen::Vector3d &a = mesh.corner(t, 0), &b = mesh.corner(t, 1), &c = mesh.corner(t, 2);
+    const double det = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
+    const double scale = (b - a).squaredNorm() + (c - a).squaredNorm();
+    Eigen::Vector3d up = mesh.unit_normal(t);
+    if (up.z() < 0) up = -up;
+    plan_.push_back({a.x(), a.y(), a.z(), c.y() - a.y(), c.x() - a.x(), b.x() - a.x(),
+                     b.y() - a.y(), b.z() - a.z(), c.z() - a.z(),
+                     std::abs(det) <= 1e-14 * scale ? 0.0 : 1.0 / det, up});
+  }
+
   const size_t cells = nx_ * ny_;
   std::vector<uint32_t> count(cells + 1, 0);
   auto cell_range = [&](uint32_t t, size_t& ix0, size_t& ix1, size_t& iy0, size_t& iy1) {
@@ -79,21 +91,19 @@ size_t SurfaceLocator::cell_y(double y) const {
 }
 
 bool SurfaceLocator::plan_contains(uint32_t t, double x, double y, double& z) const {
-  const Eigen::Vector3d &a = mesh_.corner(t, 0), &b = mesh_.corner(t, 1), &c = mesh_.corner(t, 2);
-  const double det = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
-  const double scale = (b - a).squaredNorm() + (c - a).squaredNorm();
-  if (std::abs(det) <= 1e-14 * scale) return false;
-  const double l1 = ((x - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (y - a.y())) / det;
-  const double l2 = ((b.x() - a.x()) * (y - a.y()) - (x - a.x()) * (b.y() - a.y())) / det;
+  const PlanTriangle& p = plan_[t];
+  if (p.inv_det == 0.0) return false;
+  const double dx = x - p.ax, dy = y - p.ay;
+  const double l1 = (dx * p.cy_ay - p.cx_ax * dy) * p.inv_det;
+  const double l2 = (p.bx_ax * dy - dx * p.by_ay) * p.inv_det;
   const double l0 = 1.0 - l1 - l2;
   if (l0 < -edge_slack || l1 < -edge_slack || l2 < -edge_slack) return false;
-  z = l0 * a.z() + l1 * b.z() + l2 * c.z();
+  z = p.az + l1 * p.bz_az + l2 * p.cz_az;
   return true;
 }
 
 Eigen::Vector3d SurfaceLocator::upward_normal(uint32_t t) const {
-  Eigen::Vector3d n = mesh_.unit_normal(t);
-  return n.z() < 0 ? Eigen::Vector3d(-n) : n;
+  return plan_[t].up;
 }
 
 std::optional<SurfaceLocator::PointHit> SurfaceLocator::under(double x, double y) const {

@@ -66,6 +66,17 @@ private:
   // Height range of each cell's triangles, so that a segment passing above or below a cell
   // skips its triangles.
   std::vector<float> z_low_, z_high_;
+  // Each triangle in plan, solved once: the smooth joints look two heights up per contact and
+  // step, so the point-in-triangle test is a few products, without a division.
+  struct PlanTriangle {
+    double ax, ay, az;   // corner a
+    double cy_ay, cx_ax; // (c - a) in plan, for l1
+    double bx_ax, by_ay; // (b - a) in plan, for l2
+    double bz_az, cz_az; // the heights of b and c over a
+    double inv_det;      // 0 for a triangle standing vertically (no area in plan)
+    Eigen::Vector3d up;  // unit normal, oriented upwards
+  };
+  std::vector<PlanTriangle> plan_;
   size_t cell_x(double x) const;
   size_t cell_y(double y) const;
   // Height and hit test for one triangle in plan; false when (x, y) is outside it.
