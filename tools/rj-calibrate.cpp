@@ -13,6 +13,7 @@
 #include "io/material_file.hpp"
 #include "procedure/calibration.hpp"
 #include "procedure/specimen_file.hpp"
+#include "run/interrupt.hpp"
 
 namespace {
 
@@ -79,6 +80,7 @@ void print_row(const rj::CalibrationRow& r, bool tensile) {
 
 int main(int argc, char** argv) {
   return rj::cli::run("rj-calibrate", [&] {
+    rj::install_interrupt_handlers("rj-calibrate", rj::OnInterrupt::exit_now);
     namespace po = rj::cli::po;
     po::options_description opts("rj-calibrate options (lengths and stresses take unit suffixes: "
                                  "8mm, 142.5MPa, 48.4GPa; bare numbers are SI: m, Pa)");

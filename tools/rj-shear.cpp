@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
       if (!quiet) rj::cli::info("rj-shear", s);
     };
 
-    rj::install_interrupt_handlers();
+    rj::install_interrupt_handlers("rj-shear", rj::OnInterrupt::checkpoint);
     rj::ShearOutcome outcome;
     std::string dir;
     if (vm.count("resume")) {

@@ -16,6 +16,7 @@
 #include "procedure/pack.hpp"
 #include "procedure/specimen.hpp"
 #include "procedure/specimen_file.hpp"
+#include "run/interrupt.hpp"
 #include "surface/import.hpp"
 
 namespace {
@@ -40,6 +41,7 @@ rj::Vec3 shape_size(rj::SpecimenShape shape, const std::vector<double>& v) {
 
 int main(int argc, char** argv) {
   return rj::cli::run("rj-specimen", [&] {
+    rj::install_interrupt_handlers("rj-specimen", rj::OnInterrupt::exit_now);
     namespace po = rj::cli::po;
     po::options_description opts("rj-specimen options");
     opts.add_options()("shape", po::value<std::string>()->required(),

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -26,6 +27,19 @@ std::string error_text(int err) {
   return std::strerror(err);
 }
 
+char temporary_path[4096];
+volatile std::sig_atomic_t temporary_active = 0;
+
+// Marks the temporary as in progress for as long as it lives.
+struct TemporaryMark {
+  explicit TemporaryMark(const std::string& path) {
+    if (path.size() >= sizeof temporary_path) return;
+    std::memcpy(temporary_path, path.c_str(), path.size() + 1);
+    temporary_active = 1;
+  }
+  ~TemporaryMark() { temporary_active = 0; }
+};
+
 // Makes a rename in dir durable: without it a crash may bring back the old name's target.
 void sync_directory(const std::filesystem::path& dir) {
   Descriptor d{::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)};
@@ -41,6 +55,7 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
   name += ".tmp.";
   name += std::to_string(::getpid());
   const fs::path tmp = path.parent_path() / name;
+  const TemporaryMark mark(tmp.string());
   auto fail = [&](const std::string& why) {
     std::error_code ec;
     fs::remove(tmp, ec);
@@ -74,6 +89,10 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
                              error_text(err));
   }
   sync_directory(path.parent_path());
+}
+
+const char* temporary_in_progress() noexcept {
+  return temporary_active ? temporary_path : nullptr;
 }
 
 std::string read_file(const std::filesystem::path& path) {

@@ -1,11 +1,19 @@
 #pragma once
-// SIGINT and SIGTERM ask a long run to stop cleanly: the tool finishes its step, writes what
-// lets the run go on, says how, and exits with 128 + the signal. A second signal exits at once.
+// SIGINT and SIGTERM stop a long run cleanly. A tool with checkpoints finishes its step,
+// writes one, says how to resume and exits with 128 + the signal; a tool without (a genesis,
+// a calibration) stops at once, leaving no half-written file and saying so in one line. A
+// second signal always exits at once.
 
 namespace rj {
 
-// Installs the handlers (once per process; later calls do nothing).
-void install_interrupt_handlers();
+enum class OnInterrupt {
+  checkpoint, // the first signal is only noted (interrupt_signal); the run stops at a step
+  exit_now,   // the first signal ends the process
+};
+
+// Installs the handlers for the tool of that name (a string that lives as long as the
+// process); later calls do nothing.
+void install_interrupt_handlers(const char* tool, OnInterrupt mode);
 
 // The signal that asked the run to stop, or 0.
 int interrupt_signal();

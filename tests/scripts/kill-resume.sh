@@ -81,4 +81,20 @@ same early
 grep -q "had finished already: nothing to resume" finished.err ||
   { echo "FAIL: a finished run's resume did not say so"; cat finished.err; exit 1; }
 same early
-echo "kill-resume: all identical"
+
+# A tool without checkpoints (a genesis) stops at once on SIGTERM: one line, exit 143, no file.
+"$bin/rj-specimen" --shape box --size 20mm,10mm,14mm --rmin 0.4mm --seed 3 \
+  --material "$here/../../samples/calibration/granite-calibrated.ini" -q -o big.vtp \
+  --summary big.json 2> big.err &
+pid=$!
+sleep 1
+kill -TERM "$pid"
+status=0
+wait "$pid" || status=$?
+[ "$status" -eq 143 ] || { echo "FAIL: rj-specimen exit status $status after SIGTERM"; exit 1; }
+[ "$(cat big.err)" = "rj-specimen: stopped by SIGTERM; no output was written (run the command again to start over)" ] ||
+  { echo "FAIL: rj-specimen's line on SIGTERM:"; cat big.err; exit 1; }
+[ ! -e big.vtp ] && [ ! -e big.json ] && [ -z "$(ls -A | grep '\.tmp\.')" ] ||
+  { echo "FAIL: rj-specimen left output after SIGTERM"; ls -la; exit 1; }
+echo "rj-specimen: stopped cleanly by SIGTERM"
+echo "kill-resume: all identical, all stopped cleanly"
