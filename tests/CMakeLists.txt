@@ -19,3 +19,8 @@ add_test(NAME KillResume.Kill9AndSigtermThenResumeGiveTheUninterruptedFiles
                  ${CMAKE_BINARY_DIR}/test-work/kill-resume)
 set_tests_properties(KillResume.Kill9AndSigtermThenResumeGiveTheUninterruptedFiles
                      PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1")
+add_test(NAME DiskFull.EveryOutputIntoAFullOrReadOnlyFolderFailsInOneLineLeavingNothing
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/disk-full.sh ${CMAKE_BINARY_DIR}/bin
+                 ${CMAKE_BINARY_DIR}/test-work/disk-full)
+set_tests_properties(DiskFull.EveryOutputIntoAFullOrReadOnlyFolderFailsInOneLineLeavingNothing
+                     PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT "OMP_NUM_THREADS=1")

@@ -508,7 +508,7 @@ ShearOutcome run_dir(const fs::path& dir, const ShearRunOptions& o, const ShearL
     one.test.normal_stress = sn;
     one.normal_stresses = {sn};
     const std::string name = series ? normal_stress_dir_name(sn) : ".";
-    const fs::path member = dir / name;
+    const fs::path member = series ? dir / name : dir;
     if (series && !fs::exists(member / "run.json")) {
       fs::create_directories(member);
       write_json(member / "run.json", options_json(one, false));
