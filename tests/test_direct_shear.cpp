@@ -147,10 +147,11 @@ TEST(DirectShear, ConstantNormalStiffnessRaisesTheNormalStressWithTheDilation) {
 // that the upper block rides up, and the peak falls below Patton's line. The teeth are those
 // of the Patton test's 15 deg saw-tooth at twice its wavelength, 2.1 mm tall (several grains:
 // teeth one grain tall held the line up to 60 MPa), in a box as tall as it is long, so that
-// its ends, which carry tau L / H, do not fail first. Seed 7 peaks at 0.62 of Patton's line at
-// 40 MPa (0.72 and 0.59 with box gaps of 1.2 and 4 largest radii instead of 2.5: the teeth
-// stand in the band between the halves, which nothing holds sideways); unbreakable teeth hold
-// the line within 0.1%. (Seeds 7, 8 and 9 peaked at 0.93-0.98 while grains that bulged out of
+// its ends, which carry tau L / H, do not fail first. Seed 7 peaks at 0.982 of Patton's line at
+// 40 MPa with the walls' reach (0.62 with touching pairs alone, when 0.72 and 0.59 with box
+// gaps of 1.2 and 4 largest radii instead of 2.5: the teeth stand in the band between the
+// halves, which nothing holds sideways); unbreakable teeth hold the line within 0.1%. Cracks
+// up to the peak: 58 near the facing faces, 16 near the others. (Seeds 7, 8 and 9 peaked at 0.93-0.98 while grains that bulged out of
 // that band and slid back over a side wall's face were thrown back in with energy from
 // nothing, docs/energy.md.)
 // The cracks judged are those up to the peak: where the strength was lost.
