@@ -151,10 +151,10 @@ TEST(DirectShear, ConstantNormalStiffnessRaisesTheNormalStressWithTheDilation) {
 // 40 MPa with the walls' reach (0.62 with touching pairs alone, when 0.72 and 0.59 with box
 // gaps of 1.2 and 4 largest radii instead of 2.5: the teeth stand in the band between the
 // halves, which nothing holds sideways); unbreakable teeth hold the line within 0.1%. Cracks
-// up to the peak: 58 near the facing faces, 16 near the others. (Seeds 7, 8 and 9 peaked at 0.93-0.98 while grains that bulged out of
-// that band and slid back over a side wall's face were thrown back in with energy from
-// nothing, docs/energy.md.)
-// The cracks judged are those up to the peak: where the strength was lost.
+// up to the peak: 58 near the facing faces, 16 near the others. (Seeds 7, 8 and 9 peaked at
+// 0.93-0.98 while grains that bulged out of that band and slid back over a side wall's face were
+// thrown back in with energy from nothing, docs/energy.md.) The cracks judged are those up to the
+// peak: where the strength was lost.
 TEST(DirectShear, BreakableTeethAtHighNormalStressFallBelowPattonAndCrackOnTheFacingFaces) {
   Model m =
       load_model(test::jointed_box({"saw15w16-16x8x16", Vec3(0.016, 0.008, 0.016), 4e-4,
