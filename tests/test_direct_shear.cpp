@@ -147,21 +147,19 @@ TEST(DirectShear, ConstantNormalStiffnessRaisesTheNormalStressWithTheDilation) {
 // that the upper block rides up, and the peak falls below Patton's line. The teeth are those
 // of the Patton test's 15 deg saw-tooth at twice its wavelength, 2.1 mm tall (several grains:
 // teeth one grain tall held the line up to 60 MPa), in a box as tall as it is long, so that
-// its ends, which carry tau L / H, do not fail first. Seed 7 peaks at 0.982 of Patton's line at
-// 40 MPa with the walls' reach (0.62 with touching pairs alone, when 0.72 and 0.59 with box
-// gaps of 1.2 and 4 largest radii instead of 2.5: the teeth stand in the band between the
-// halves, which nothing holds sideways); unbreakable teeth hold the line within 0.1%. Cracks
-// up to the peak: 58 near the facing faces, 16 near the others. (Seeds 7, 8 and 9 peaked at
-// 0.93-0.98 while grains that bulged out of that band and slid back over a side wall's face were
-// thrown back in with energy from nothing, docs/energy.md.) The cracks judged are those up to the
-// peak: where the strength was lost.
+// its ends, which carry tau L / H, do not fail first. With the walls' reach, seed 7 peaks at
+// 0.983, 0.785 and 0.662 of Patton's line at 40, 60 and 80 MPa (seeds 8 and 9 at 0.992 and
+// 0.997 at 40 MPa): the upper branch of the bilinear law begins between 40 and 60 MPa, so the
+// test is at 80 MPa. (With touching pairs alone it peaked at 0.62 at 40 MPa: the walls,
+// acting through fewer pairs, loaded the teeth at fewer points.) Unbreakable teeth hold the
+// line within 0.1%. The cracks judged are those up to the peak: where the strength was lost.
 TEST(DirectShear, BreakableTeethAtHighNormalStressFallBelowPattonAndCrackOnTheFacingFaces) {
   Model m =
       load_model(test::jointed_box({"saw15w16-16x8x16", Vec3(0.016, 0.008, 0.016), 4e-4,
                                     test::sawtooth_surface(0.024, 0.012, 15.0, 0.016), false}));
   const double phi = std::atan(m.material.smooth_joint.friction), i = 15.0 * deg;
   DirectShear spec;
-  spec.normal_stress = 40e6;
+  spec.normal_stress = 80e6;
   spec.shear_displacement = 5e-4;
   spec.step_displacement = 1e-4 * 4e-4;
   spec.rows = 40;
@@ -212,6 +210,7 @@ TEST(DirectShear, BreakableTeethAtHighNormalStressFallBelowPattonAndCrackOnTheFa
   RecordProperty("cracks_facing", facing);
   RecordProperty("cracks_away", away);
   ASSERT_GT(facing + away, 20);
+  EXPECT_GE(facing, 0.8 * (facing + away)); // of the cracks on the faces, >= 80% on the facing
   EXPECT_GT(facing, 2 * (away + elsewhere))
       << facing << " cracks near faces facing the shear, " << away << " near the others, "
       << elsewhere << " elsewhere";
