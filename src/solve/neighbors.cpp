@@ -71,9 +71,9 @@ bool across_joint(const Particles& p, uint32_t i, uint32_t j) {
 // (SmoothJoint::wall_reach) and, with a dilation angle, tan(psi) times their walls' slide
 // (solve/cycle.cpp): the pairs across the joint are listed that far too, among the particles
 // that carry the joint's walls (their spheres within a radius of the surface at insertion).
-void add_dilated_joint_pairs(const Model& m, std::vector<IndexPair>& near) {
+void add_joint_reach_pairs(const Model& m, std::vector<IndexPair>& near) {
+  if (!m.joint) return;
   const double tan_psi = std::tan(m.material.smooth_joint.dilation_angle);
-  if (!m.joint || !(tan_psi > 0.0 || SmoothJoint::wall_reach > 0.0)) return;
   const Particles& p = m.particles;
   std::vector<uint32_t> wall;
   double moved = 0.0; // a pair's slide is at most the sum of its particles' displacements
@@ -164,7 +164,7 @@ void build_lists(Model& m, const std::vector<ContactHistory>& pair_hist,
   // a bond is always computed, and broken bonds keep the pair set a function of the bond
   // list alone).
   std::vector<IndexPair> near = neighbor_pairs(p.x_ref, p.r, skin);
-  add_dilated_joint_pairs(m, near);
+  add_joint_reach_pairs(m, near);
   struct Link {
     IndexPair ends;
     int32_t bond, joint;
