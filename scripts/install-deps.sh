@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages that rockjoint's build, tests and samples need.
+# Installs the Debian 12 packages that rockjoint's build, tests and samples need, and any
+# others given as arguments (scripts/fuzz.sh adds clang's).
 # Run as root on a fresh machine. --no-install-recommends keeps libvtk9-dev's
 # recommends (among them python3-paraview, which would remove libvtk9-dev) out.
 set -euo pipefail
@@ -8,6 +9,7 @@ packages=(
   libeigen3-dev libassimp-dev libosmesa6-dev libvtk9-dev
   libboost-program-options-dev libgtest-dev libgmock-dev
   libcgal-dev libgmp-dev libmpfr-dev zlib1g-dev nlohmann-json3-dev
+  "$@"
 )
 missing=()
 for p in "${packages[@]}"; do

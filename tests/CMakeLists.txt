@@ -24,3 +24,5 @@ add_test(NAME DiskFull.EveryOutputIntoAFullOrReadOnlyFolderFailsInOneLineLeaving
                  ${CMAKE_BINARY_DIR}/test-work/disk-full)
 set_tests_properties(DiskFull.EveryOutputIntoAFullOrReadOnlyFolderFailsInOneLineLeavingNothing
                      PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT "OMP_NUM_THREADS=1")
+
+add_subdirectory(fuzz)
