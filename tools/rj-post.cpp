@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/cli.hpp"
+#include "io/atomic_directory.hpp"
 #include "post/report.hpp"
 #include "post/run_series.hpp"
 #include "render/post_figures.hpp"
@@ -15,6 +16,11 @@ namespace {
 
 constexpr const char* kTool = "rj-post";
 namespace fs = std::filesystem;
+
+// rj-post replaces a folder only when it is empty or an earlier report.
+bool replaceable_report(const fs::path& dir) {
+  return fs::is_empty(dir) || fs::exists(dir / "report.html");
+}
 
 int body(int argc, char** argv) {
   namespace po = rj::cli::po;
@@ -67,6 +73,9 @@ int body(int argc, char** argv) {
   if (out_dir.empty()) throw std::invalid_argument("--output: empty directory name");
   if (fs::exists(out_dir) && !fs::is_directory(out_dir))
     throw std::runtime_error("-o " + out_dir.string() + ": exists and is not a directory");
+  if (fs::is_directory(out_dir) && !replaceable_report(out_dir))
+    throw std::runtime_error("-o " + out_dir.string() +
+                             ": holds files and no report.html; give a new or an earlier report's folder");
   if (!vm.count("runs"))
     throw std::invalid_argument("no run or series directory given (see rj-post --help)");
 
@@ -79,11 +88,19 @@ int body(int argc, char** argv) {
   const std::vector<rj::render::DrawnFigure> drawn =
       rj::render::draw_post_figures(analysis, figure_options, warn);
 
-  fs::create_directories(out_dir);
-  const std::vector<rj::post::Figure> figures = rj::render::write_figures(out_dir, drawn);
-  rj::post::write_report(out_dir, analysis, figures);
+  // The report appears whole or not at all, and replaces a previous report (never another
+  // folder), so no stale figure of an earlier series stays beside the new ones.
+  size_t figure_count = 0;
+  rj::write_directory_atomic(
+      out_dir,
+      [&](const fs::path& staging) {
+        const std::vector<rj::post::Figure> figures = rj::render::write_figures(staging, drawn);
+        rj::post::write_report(staging, analysis, figures);
+        figure_count = figures.size();
+      },
+      replaceable_report);
   rj::cli::info(kTool, std::to_string(analysis.runs.size()) + " runs, " +
-                           std::to_string(figures.size()) + " figures; report in " +
+                           std::to_string(figure_count) + " figures; report in " +
                            (out_dir / "report.html").string());
   return 0;
 }

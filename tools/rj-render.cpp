@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/cli.hpp"
+#include "io/atomic_directory.hpp"
 #include "io/model_state.hpp"
 #include "io/paraview_export.hpp"
 #include "io/vtk_xml.hpp"
@@ -113,7 +114,7 @@ fs::path find_collection(const fs::path& input) {
 // ParaView companions of one state (see io/paraview_export.hpp) in dir, named after the state.
 fs::path export_state(const fs::path& state, const fs::path& dir, const Settings& settings) {
   const rj::Model model = rj::load_model(state);
-  fs::create_directories(dir); // only once there is something to write
+  rj::create_folder(dir); // only once there is something to write
   const fs::path stem = dir / state.stem();
   rj::paraview::write_companions(stem, model, settings.colouring.damage_band_m);
   return stem;
@@ -162,7 +163,7 @@ int render_sequence(const fs::path& input, const fs::path& out_dir, Settings set
   }
   if (!settings.colouring.range && hi > lo) settings.colouring.range = std::make_pair(lo, hi);
 
-  fs::create_directories(out_dir);
+  rj::create_folder(out_dir);
   rj::render::SceneRenderer renderer(settings.width, settings.height);
   for (const fs::path& file : files) {
     const rj::render::Image image = draw(renderer, load(file, settings), bounds, settings);

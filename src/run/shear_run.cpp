@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/atomic_directory.hpp"
 #include "io/atomic_file.hpp"
 #include "io/model_state.hpp"
 #include "io/paraview_export.hpp"
@@ -384,7 +385,7 @@ bool run_member(const fs::path& dir, const ShearRunOptions& o, Budget& budget, c
     write_file_atomic(dir / "curve.csv", curve_csv(s.rows));
   };
   auto write_frame = [&](int f) {
-    fs::create_directories(dir / "frames");
+    create_folder(dir / "frames");
     char name[64];
     std::snprintf(name, sizeof name, "frames/frame_%04d.vtp", f);
     save_model(dir / name, m);
@@ -510,7 +511,7 @@ ShearOutcome run_dir(const fs::path& dir, const ShearRunOptions& o, const ShearL
     const std::string name = series ? normal_stress_dir_name(sn) : ".";
     const fs::path member = series ? dir / name : dir;
     if (series && !fs::exists(member / "run.json")) {
-      fs::create_directories(member);
+      create_folder(member);
       write_json(member / "run.json", options_json(one, false));
     }
     ShearSummary summary;
@@ -565,7 +566,7 @@ ShearOutcome run_shear(const ShearRunOptions& options, const fs::path& dir, cons
     t.normal_stress = options.normal_stresses.front();
     start_direct_shear(m, t);
   }
-  fs::create_directories(dir);
+  create_folder(dir);
   write_json(dir / "run.json", options_json(options, options.normal_stresses.size() > 1));
   return run_dir(dir, options, log, stop_after_steps);
 }

@@ -22,6 +22,10 @@ trap 'umount "$work/full" "$work/ro" 2> /dev/null' EXIT
   --material "$material" -o specimen.vtp --summary specimen.json || exit 1
 "$bin/rj-shear" specimen.vtp --normal-stress 1MPa --shear-displacement 0.02mm --rows 4 -q \
   -o run > /dev/null || exit 1
+"$bin/rj-shear" specimen.vtp --normal-stress 2MPa --shear-displacement 0.02mm --rows 4 -q \
+  -o run2 > /dev/null || exit 1
+"$bin/rj-specimen" --shape cylinder --size 4mm,8mm --rmin 0.4mm --seed 3 -q \
+  --material "$material" -o cylinder.vtp > /dev/null || exit 1
 
 fail=0
 # expect NAME DIR FILE COMMAND...: COMMAND must fail with one error line naming FILE (besides
@@ -55,6 +59,16 @@ for dir in full ro; do
     --material "$material" -o $dir/s.vtp --summary specimen2.json
   expect "rj-render ($dir)" $dir $dir/image.png \
     "$bin/rj-render" run/final.vtp -o $dir/image.png --width 1200 --height 900
+  # The report is a folder: it appears whole or not at all.
+  expect "rj-post ($dir)" $dir $dir/report \
+    "$bin/rj-post" run run2 -o $dir/report
+  # rj-calibrate's files are small: the disk is filled to the last block first.
+  [ $dir = ro ] || dd if=/dev/zero of=full/filler bs=4k 2> /dev/null
+  expect "rj-calibrate --test ($dir)" $dir $dir/ucs.csv \
+    "$bin/rj-calibrate" --test ucs --specimen cylinder.vtp --csv $dir/ucs.csv --report ucs.json -q
+  expect "rj-calibrate --report ($dir)" $dir $dir/ucs.json \
+    "$bin/rj-calibrate" --test ucs --specimen cylinder.vtp --report $dir/ucs.json -q
+  rm -f full/filler
 done
 # rj-shear: run.json fits the full disk, the final state does not. The run directory stays,
 # resumable, with whole files only: no temporary, no final.vtp, no summary.json.
