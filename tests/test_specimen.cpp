@@ -61,6 +61,12 @@ TEST(MaterialFile, TextRoundTrips) {
 TEST(MaterialFile, BadFilesNameTheKey) {
   const std::string good = read_file(sample_material);
   EXPECT_EQ(message_of(good + "\n[bond]\ncolour = red\n"), "m.ini: unknown key 'bond.colour'");
+  // A key holding Boost's own placeholder text, on which its what() loops forever (found by
+  // fuzzing; io/option_error.hpp).
+  EXPECT_EQ(message_of(good + "\n[bond]\n%canonical_option% = 1\n"),
+            "m.ini: unknown key 'bond.%canonical_option%'");
+  EXPECT_EQ(message_of(good + "\n[bond]\n%canonical_option%\n"),
+            "m.ini: a line that is neither 'key = value', a [section] nor a # comment");
   std::string missing = good;
   missing.replace(missing.find("damping = 0.7"), 13, "");
   EXPECT_EQ(message_of(missing), "m.ini: missing key 'solver.damping'");

@@ -276,4 +276,44 @@ TEST(SurfaceFormats, QuadsColoursSolidHeaderAndPointCloudsToo) {
   }
 }
 
+// Broken PLY headers are refused in one line before assimp reads them (assimp 5.2 loops forever
+// on a header without end_header; found by fuzzing), whatever the extension, since assimp also
+// recognises PLY by its content.
+TEST(SurfaceFormats, BrokenPlyHeadersAreRefusedInOneLine) {
+  TempDir dir;
+  const std::string vertices = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                               "property float y\nproperty float z\n";
+  const std::string faces = "element face 1\nproperty list uchar int vertex_indices\n";
+  const std::string body = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const auto message = [&](const std::string& name, const std::string& text) -> std::string {
+    rj::write_file_atomic(dir.path / name, text);
+    try {
+      rj::import_mesh(dir.path / name);
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(message("good.ply", vertices + faces + "end_header\n" + body), "");
+  const std::string file = (dir.path / "no-end.ply").string();
+  EXPECT_EQ(message("no-end.ply", vertices + faces + "end_heade\n" + body),
+            file + ": malformed PLY header: line 9: unknown keyword 'end_heade'");
+  EXPECT_EQ(message("no-end.ply", vertices + faces + body),
+            file + ": malformed PLY header: line 9: unknown keyword '0'");
+  EXPECT_EQ(message("no-end.ply", vertices + "element facey\n" + body),
+            file + ": malformed PLY header: line 7: not 'element NAME COUNT'");
+  EXPECT_EQ(message("no-end.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"),
+            file + ": malformed PLY header: no end_header line");
+  EXPECT_EQ(message("no-end.ply", "ply\nelement vertex 3\nend_header\n"),
+            file + ": malformed PLY header: line 2: 'element' before the format line");
+  // A count the file cannot hold: assimp would size its arrays by it first.
+  EXPECT_EQ(message("no-end.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n"
+                                  "property float x\nend_header\n0123"),
+            file + ": malformed PLY header: element 'vertex' counts 4000000000 but the file holds 4 "
+                   "bytes after the header");
+  EXPECT_EQ(message("ply-content.stl", vertices + faces + body),
+            (dir.path / "ply-content.stl").string() +
+                ": malformed PLY header: line 9: unknown keyword '0'");
+}
+
 } // namespace

@@ -232,6 +232,9 @@ TEST_F(ImportTool, CommandLineMistakesExitWithTwo) {
        "--units applies to an INPUT file"},
       {"scan.stl --angle 10deg -o a.vtp", "--angle applies to --synthetic only"},
       {"scan.stl --bogus -o a.vtp", "unrecognised option '--bogus'"},
+      // Boost's what() loops forever on its own placeholder text (io/option_error.hpp).
+      {"scan.stl --%canonical_option% -o a.vtp", "unrecognised option '--%canonical_option%'"},
+      {"scan.stl --rows %value% -o a.vtp", "unrecognised option '--rows'"},
   };
   for (const auto& [args, message] : cases) {
     const ToolRun r = run(args);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "io/atomic_file.hpp"
+#include "io/option_error.hpp"
 #include "model/units.hpp"
 #include "procedure/pack.hpp"
 
@@ -220,12 +221,8 @@ std::vector<uint64_t> parse_seeds(const std::string& text) {
   return seeds;
 }
 
-std::string key_of(const po::error& e) {
-  // program_options puts the option name in its messages as '--name' or 'name'.
-  const std::string what = e.what();
-  const auto a = what.find('\''), b = what.find('\'', a + 1);
-  std::string k =
-      a != std::string::npos && b != std::string::npos ? what.substr(a + 1, b - a - 1) : what;
+std::string key_of(const po::error_with_option_name& e) {
+  std::string k = e.get_option_name(); // not what(): see io/option_error.hpp
   while (!k.empty() && k[0] == '-') k.erase(0, 1);
   return k;
 }
@@ -314,7 +311,7 @@ MaterialFile parse_material_text(const std::string& text, const std::string& wha
   } catch (const po::multiple_occurrences& e) {
     throw std::runtime_error(what + ": key '" + key_of(e) + "' given twice");
   } catch (const po::error& e) {
-    throw std::runtime_error(what + ": " + e.what());
+    throw std::runtime_error(what + ": " + option_error_message(e));
   }
   MaterialFile m;
   for (const Key& k : all) {

@@ -5,10 +5,12 @@
 #include <assimp/scene.h>
 #include <cctype>
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 #include <system_error>
 
 #include "io/vtk_xml.hpp"
+#include "surface/ply_header.hpp"
 #include "surface/triangulate.hpp"
 
 namespace rj {
@@ -107,6 +109,19 @@ TriangleMesh polydata_to_mesh(const vtk::PolyData& data) {
   return mesh;
 }
 
+// The first bytes of a file, at most limit of them.
+std::string read_head(const std::filesystem::path& path, size_t limit) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(limit, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(limit));
+  head.resize(static_cast<size_t>(in.gcount()));
+  return head;
+}
+
+// A PLY header longer than this is refused (no end_header within it): real ones are a few
+// hundred bytes, with comments a few kilobytes.
+constexpr size_t kPlyHeaderBytes = 1 << 20;
+
 } // namespace
 
 ImportedMesh import_mesh(const std::filesystem::path& path) {
@@ -123,6 +138,10 @@ ImportedMesh import_mesh(const std::filesystem::path& path) {
       out.mesh.vertices.clear();
     }
   } else {
+    // Assimp's PLY reader, which it also picks by content whatever the extension, cannot be
+    // trusted with a broken header (surface/ply_header.hpp).
+    if (const std::string head = read_head(path, kPlyHeaderBytes); looks_like_ply(head))
+      check_ply_header(head, std::filesystem::file_size(path), path.string());
     Assimp::Importer importer;
     // Joining identical vertices is done below, across meshes and ignoring per-corner normals.
     const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate);

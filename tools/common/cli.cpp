@@ -5,13 +5,15 @@
 #include <fstream>
 #include <iostream>
 
+#include "io/option_error.hpp"
+
 namespace rj::cli {
 
 int run(const char* tool, const std::function<int()>& body) {
   try {
     return body();
   } catch (const po::error& e) {
-    std::cerr << tool << ": error: " << e.what() << " (see " << tool << " --help)\n";
+    std::cerr << tool << ": error: " << option_error_message(e) << " (see " << tool << " --help)\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << tool << ": error: " << e.what() << "\n";
