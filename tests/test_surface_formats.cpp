@@ -316,4 +316,25 @@ TEST(SurfaceFormats, BrokenPlyHeadersAreRefusedInOneLine) {
                 ": malformed PLY header: line 9: unknown keyword '0'");
 }
 
+// A file on which assimp itself aborts (an OFF whose faces run into zero bytes: an assertion in
+// its triangulation; found by fuzzing) is an error line, not the end of the tool: assimp runs
+// in a child process.
+TEST(SurfaceFormats, AFileThatAbortsTheMeshReaderIsAnErrorLine) {
+  TempDir dir;
+  std::string off = "OFF\n9 8 0\n";
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 3; ++x) off += std::to_string(x) + " " + std::to_string(y) + " 0.1\n";
+  off += "3 0 1 4";
+  off += std::string(200, '\0');
+  rj::write_file_atomic(dir.path / "broken.off", off);
+  try {
+    rj::import_mesh(dir.path / "broken.off");
+    FAIL() << "imported";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind((dir.path / "broken.off").string() + ": cannot read as a mesh (stopped by signal 6 (Aborted)", 0), 0u) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+}
+
 } // namespace

@@ -5,10 +5,12 @@
 #include <assimp/scene.h>
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
 
+#include "io/isolated.hpp"
 #include "io/vtk_xml.hpp"
 #include "surface/ply_header.hpp"
 #include "surface/triangulate.hpp"
@@ -68,6 +70,9 @@ struct SceneMerger {
         const aiFace& face = m.mFaces[f];
         // Points and lines carry no surface; polygons were split by aiProcess_Triangulate.
         if (face.mNumIndices != 3) continue;
+        for (int c = 0; c < 3; ++c)
+          if (face.mIndices[c] >= m.mNumVertices)
+            throw std::runtime_error("a face refers to a vertex that does not exist");
         mesh.triangles.push_back(
             {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
         ++triangles;
@@ -109,6 +114,67 @@ TriangleMesh polydata_to_mesh(const vtk::PolyData& data) {
   return mesh;
 }
 
+// What the assimp child sends back: counts, then the arrays as they lie in memory (the parent
+// is the same program on the same machine).
+struct MergedScene {
+  TriangleMesh mesh;
+  std::vector<Eigen::Vector3d> loose_points;
+  uint64_t meshes = 0;
+
+  template <class T> static void put(std::string& out, const std::vector<T>& v) {
+    const uint64_t n = v.size();
+    out.append(reinterpret_cast<const char*>(&n), sizeof n);
+    out.append(reinterpret_cast<const char*>(v.data()), n * sizeof(T));
+  }
+  template <class T> static void take(const std::string& in, size_t& at, std::vector<T>& v) {
+    uint64_t n = 0;
+    if (in.size() - at < sizeof n) throw std::runtime_error("mesh reader: short answer");
+    std::memcpy(&n, in.data() + at, sizeof n);
+    at += sizeof n;
+    if (n > (in.size() - at) / sizeof(T)) throw std::runtime_error("mesh reader: short answer");
+    v.resize(n);
+    std::memcpy(static_cast<void*>(v.data()), in.data() + at, n * sizeof(T));
+    at += n * sizeof(T);
+  }
+  std::string to_bytes() const {
+    std::string out(reinterpret_cast<const char*>(&meshes), sizeof meshes);
+    put(out, mesh.vertices);
+    put(out, mesh.triangles);
+    put(out, loose_points);
+    return out;
+  }
+  static MergedScene from_bytes(const std::string& in) {
+    MergedScene s;
+    if (in.size() < sizeof s.meshes) throw std::runtime_error("mesh reader: short answer");
+    std::memcpy(&s.meshes, in.data(), sizeof s.meshes);
+    size_t at = sizeof s.meshes;
+    take(in, at, s.mesh.vertices);
+    take(in, at, s.mesh.triangles);
+    take(in, at, s.loose_points);
+    return s;
+  }
+};
+
+// Reads a mesh file with assimp and merges its scene (run in the child).
+std::string merged_scene(const std::filesystem::path& path) {
+  Assimp::Importer importer;
+  // Joining identical vertices is done after, across meshes and ignoring per-corner normals.
+  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate);
+  if (!scene || !scene->mRootNode) {
+    std::string why = importer.GetErrorString();
+    if (why.empty()) why = "unknown error";
+    throw std::runtime_error(why);
+  }
+  SceneMerger merger;
+  merger.reserve(*scene);
+  merger.visit(*scene, *scene->mRootNode, aiMatrix4x4());
+  MergedScene merged;
+  merged.mesh = std::move(merger.mesh);
+  merged.loose_points = std::move(merger.loose_points);
+  merged.meshes = merger.meshes;
+  return merged.to_bytes();
+}
+
 // The first bytes of a file, at most limit of them.
 std::string read_head(const std::filesystem::path& path, size_t limit) {
   std::ifstream in(path, std::ios::binary);
@@ -142,21 +208,20 @@ ImportedMesh import_mesh(const std::filesystem::path& path) {
     // trusted with a broken header (surface/ply_header.hpp).
     if (const std::string head = read_head(path, kPlyHeaderBytes); looks_like_ply(head))
       check_ply_header(head, std::filesystem::file_size(path), path.string());
-    Assimp::Importer importer;
-    // Joining identical vertices is done below, across meshes and ignoring per-corner normals.
-    const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate);
-    if (!scene || !scene->mRootNode) {
-      std::string why = importer.GetErrorString();
-      if (why.empty()) why = "unknown error";
-      throw std::runtime_error(path.string() + ": cannot read as a mesh (" + why + ")");
+    // Assimp runs in a child process (io/isolated.hpp): a file that crashes or hangs it gives
+    // an error line. The child sends back the merged mesh.
+    const double timeout_s = 60.0 + 2.0 * static_cast<double>(std::filesystem::file_size(path)) / 1e6;
+    std::string bytes;
+    try {
+      bytes = run_isolated([&] { return merged_scene(path); }, timeout_s);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(path.string() + ": cannot read as a mesh (" + e.what() + ")");
     }
+    MergedScene scene = MergedScene::from_bytes(bytes);
     out.format = lower_extension(path).substr(1);
-    SceneMerger merger;
-    merger.reserve(*scene);
-    merger.visit(*scene, *scene->mRootNode, aiMatrix4x4());
-    out.mesh = std::move(merger.mesh);
-    out.meshes = merger.meshes;
-    loose_points = std::move(merger.loose_points);
+    out.mesh = std::move(scene.mesh);
+    out.meshes = scene.meshes;
+    loose_points = std::move(scene.loose_points);
   }
   check_finite(out.mesh, path);
   if (out.mesh.triangles.empty()) {
