@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Is the direct shear of breakable rock quasi-static? Shears a breakable 15 deg saw-tooth
 # (16 mm wavelength, teeth 2.1 mm tall, the calibrated granite, a 16 x 8 x 16 mm box of rmin
-# 0.4 mm) at 40 MPa, where the teeth break, at the default velocity and at half of it, and
+# 0.4 mm) at 80 MPa, where the teeth break, at the default velocity and at half of it, and
 # prints both peaks and how far apart they are.
-# Usage: samples/rate-study-breakable.sh [OUT_DIR] [NORMAL_STRESS]   (default out/rate-study, 40MPa)
+# Usage: samples/rate-study-breakable.sh [OUT_DIR] [NORMAL_STRESS]   (default out/rate-study, 80MPa)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/rate-study}
-stress=${2:-40MPa}
+stress=${2:-80MPa}
 bin=build/bin
 [ -x $bin/rj-shear ] || bash scripts/build.sh
 mkdir -p "$out"

@@ -153,6 +153,9 @@ TEST(DirectShear, ConstantNormalStiffnessRaisesTheNormalStressWithTheDilation) {
 // test is at 80 MPa. (With touching pairs alone it peaked at 0.62 at 40 MPa: the walls,
 // acting through fewer pairs, loaded the teeth at fewer points.) Unbreakable teeth hold the
 // line within 0.1%. The cracks judged are those up to the peak: where the strength was lost.
+// It runs at the default velocity: at twice it, seed 9 put 76% of its face cracks on the facing
+// faces (at the default, seeds 7, 8, 9: 83%, 89%, 82%, and halving the velocity moves their
+// peaks by 1.8%, 0.6%, 0.1%).
 TEST(DirectShear, BreakableTeethAtHighNormalStressFallBelowPattonAndCrackOnTheFacingFaces) {
   Model m =
       load_model(test::jointed_box({"saw15w16-16x8x16", Vec3(0.016, 0.008, 0.016), 4e-4,
@@ -161,7 +164,6 @@ TEST(DirectShear, BreakableTeethAtHighNormalStressFallBelowPattonAndCrackOnTheFa
   DirectShear spec;
   spec.normal_stress = 80e6;
   spec.shear_displacement = 5e-4;
-  spec.step_displacement = 1e-4 * 4e-4;
   spec.rows = 40;
   m.energy.on = true;
   ShearProgress s = start_direct_shear(m, spec);
