@@ -133,7 +133,7 @@ struct MergedScene {
     at += sizeof n;
     if (n > (in.size() - at) / sizeof(T)) throw std::runtime_error("mesh reader: short answer");
     v.resize(n);
-    std::memcpy(static_cast<void*>(v.data()), in.data() + at, n * sizeof(T));
+    if (n > 0) std::memcpy(static_cast<void*>(v.data()), in.data() + at, n * sizeof(T)); // not on null
     at += n * sizeof(T);
   }
   std::string to_bytes() const {
