@@ -6,7 +6,7 @@
 #include <tuple>
 #include <unordered_map>
 
-#include "io/paraview_export.hpp"
+#include "joint/damage.hpp"
 
 namespace rj::render {
 
@@ -344,9 +344,9 @@ Scene joint_damage_scene(const vtk::PolyData& state, const StateColouring& colou
                              "joint_surface_triangles)");
   const std::vector<Crack> cracks = cracks_of(state);
   const double band = colouring.damage_band_m > 0.0 ? colouring.damage_band_m
-                                                    : paraview::default_damage_band(p.radii);
+                                                    : default_damage_band(p.radii);
   const std::vector<double> damage =
-      paraview::damage_per_m2(*surface, paraview::crack_counts(*surface, cracks, band));
+      damage_per_m2(*surface, crack_counts(*surface, cracks, band));
   Scene scene;
   scene.frame = p.bounds();
   ColourBar bar;

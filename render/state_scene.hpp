@@ -29,13 +29,13 @@ struct StateColouring {
   //                   contact point between the two centres, coloured by smooth_joint_state
   //                   (legend: bonded, sticking, sliding, open)
   //   "joint-damage"  the joint surface only, each triangle by its cracks per m2
-  //                   (paraview::crack_counts; range from 0)
+  //                   (crack_counts; range from 0)
   // Those that hide the particles keep their extent as the scene's frame.
   std::string by = "side";
   // Value range for the colour map; the finite range of the values drawn when absent.
   std::optional<std::pair<double, double>> range;
   // "joint-damage": how far from the surface a crack counts (m); <= 0: the default band
-  // (paraview::default_damage_band of the radii).
+  // (default_damage_band of the radii).
   double damage_band_m = 0.0;
 };
 

@@ -26,3 +26,14 @@ set_tests_properties(DiskFull.EveryOutputIntoAFullOrReadOnlyFolderFailsInOneLine
                      PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT "OMP_NUM_THREADS=1")
 
 add_subdirectory(fuzz)
+
+# The layers of src/ are enforced by the build (src/CMakeLists.txt): a file of the solve layer
+# that includes a procedure header does not compile, and the same file does in the procedure
+# layer (so the failure is the layering's, not a missing dependency's).
+get_target_property(_rj_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+foreach(layer solve procedure)
+  add_test(NAME Layers.ProcedureHeaderIncludedFrom_${layer}
+           COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${CMAKE_BINARY_DIR}/layers/${layer}
+                   -isystem ${_rj_eigen_include} ${CMAKE_CURRENT_SOURCE_DIR}/layering/upward_include.cpp)
+endforeach()
+set_tests_properties(Layers.ProcedureHeaderIncludedFrom_solve PROPERTIES WILL_FAIL TRUE)

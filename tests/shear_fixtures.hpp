@@ -11,8 +11,8 @@
 #include <string>
 
 #include "io/material_file.hpp"
-#include "io/model_state.hpp"
-#include "joint/insert_joint.hpp"
+#include "state/model_state.hpp"
+#include "procedure/insert_joint.hpp"
 #include "procedure/direct_shear.hpp"
 #include "procedure/specimen.hpp"
 #include "surface/synthetic.hpp"

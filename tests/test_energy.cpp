@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "io/model_state.hpp"
+#include "state/model_state.hpp"
 #include "model_fixtures.hpp"
 #include "procedure/direct_shear.hpp"
 #include "shear_fixtures.hpp"

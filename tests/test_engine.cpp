@@ -8,7 +8,7 @@
 #include <omp.h>
 
 #include "detect/neighbor_pairs.hpp"
-#include "io/model_state.hpp"
+#include "state/model_state.hpp"
 #include "model/random.hpp"
 #include "procedure/benchmark.hpp"
 #include "procedure/bonding.hpp"

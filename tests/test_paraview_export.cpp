@@ -24,8 +24,8 @@
 #include <vtkXMLPolyDataReader.h>
 #pragma GCC diagnostic pop
 
-#include "io/model_state.hpp"
-#include "io/paraview_export.hpp"
+#include "state/model_state.hpp"
+#include "state/paraview_export.hpp"
 #include "test_render_joint_model.hpp"
 
 namespace fs = std::filesystem;

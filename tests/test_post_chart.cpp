@@ -11,7 +11,7 @@
 #include <memory>
 #include <unistd.h>
 
-#include "io/model_state.hpp"
+#include "state/model_state.hpp"
 #include "joint/joint_surface.hpp"
 #include "post/report.hpp"
 #include "render/camera.hpp"

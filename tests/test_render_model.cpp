@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "io/model_state.hpp"
-#include "io/paraview_export.hpp"
+#include "state/model_state.hpp"
+#include "state/paraview_export.hpp"
 #include "render/camera.hpp"
 #include "render/colormap.hpp"
 #include "render/scene_renderer.hpp"
@@ -180,11 +180,11 @@ TEST(RenderModel, JointDamageMarksTheDamagedTriangle) {
       rj::test::crack_at(centroid(1) + rj::Vec3(0, 0, 20e-3), rj::CrackMode::tension));
   m.cracks.push_back(rj::test::crack_at(rj::Vec3(6.5e-3, -3.5e-3, 0), rj::CrackMode::shear));
 
-  const std::vector<int64_t> counts = rj::paraview::crack_counts(mesh, m.cracks, 4 * kR);
+  const std::vector<int64_t> counts = rj::crack_counts(mesh, m.cracks, 4 * kR);
   ASSERT_EQ(counts.size(), 12u);
   for (size_t t = 0; t < counts.size(); ++t)
     EXPECT_EQ(counts[t], t == hit ? 3 : t == on_joint || t == edge ? 1 : 0) << t;
-  const std::vector<double> damage = rj::paraview::damage_per_m2(mesh, counts);
+  const std::vector<double> damage = rj::damage_per_m2(mesh, counts);
   EXPECT_NEAR(damage[hit], 3 / 8e-6, 1e-3);
   EXPECT_NEAR(damage[on_joint], 1 / 8e-6, 1e-3);
 

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "io/model_state.hpp"
-#include "joint/insert_joint.hpp"
+#include "state/model_state.hpp"
+#include "procedure/insert_joint.hpp"
 #include "joint/joint_surface.hpp"
 #include "model_fixtures.hpp"
 #include "procedure/bonding.hpp"

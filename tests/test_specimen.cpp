@@ -15,7 +15,7 @@
 #include "common/json_number.hpp"
 #include "io/atomic_file.hpp"
 #include "io/material_file.hpp"
-#include "io/model_state.hpp"
+#include "state/model_state.hpp"
 #include "procedure/calibration.hpp"
 #include "procedure/lab_tests.hpp"
 #include "procedure/pack.hpp"

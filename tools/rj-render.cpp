@@ -8,8 +8,8 @@
 
 #include "common/cli.hpp"
 #include "io/atomic_directory.hpp"
-#include "io/model_state.hpp"
-#include "io/paraview_export.hpp"
+#include "state/model_state.hpp"
+#include "state/paraview_export.hpp"
 #include "io/vtk_xml.hpp"
 #include "render/camera.hpp"
 #include "render/image.hpp"
@@ -111,7 +111,7 @@ fs::path find_collection(const fs::path& input) {
   return found[0];
 }
 
-// ParaView companions of one state (see io/paraview_export.hpp) in dir, named after the state.
+// ParaView companions of one state (see state/paraview_export.hpp) in dir, named after the state.
 fs::path export_state(const fs::path& state, const fs::path& dir, const Settings& settings) {
   const rj::Model model = rj::load_model(state);
   rj::create_folder(dir); // only once there is something to write

@@ -2,7 +2,7 @@
 // A broken bond: where and how the rock cracked.
 #include <cstdint>
 
-#include "model/vec.hpp"
+#include "contact/vec.hpp"
 
 namespace rj {
 

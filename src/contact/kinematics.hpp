@@ -3,7 +3,7 @@
 // contact model's force-displacement update consumes.
 #include <cmath>
 
-#include "model/vec.hpp"
+#include "contact/vec.hpp"
 
 namespace rj {
 

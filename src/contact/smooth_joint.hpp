@@ -17,7 +17,7 @@
 
 #include "contact/crack.hpp"
 #include "contact/energy.hpp"
-#include "model/vec.hpp"
+#include "contact/vec.hpp"
 
 namespace rj {
 

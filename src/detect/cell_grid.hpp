@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "model/vec.hpp"
+#include "contact/vec.hpp"
 
 namespace rj {
 

@@ -13,7 +13,7 @@
 
 #include "io/atomic_file.hpp"
 #include "model/units.hpp"
-#include "procedure/pack.hpp"
+#include "model/porosity.hpp"
 
 namespace rj {
 namespace {

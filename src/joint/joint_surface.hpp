@@ -3,7 +3,7 @@
 // the joint normal a smooth joint between two particles takes.
 #include <memory>
 
-#include "model/vec.hpp"
+#include "contact/vec.hpp"
 #include "surface/locator.hpp"
 #include "surface/mesh.hpp"
 

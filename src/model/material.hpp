@@ -3,7 +3,7 @@
 #include "contact/linear_contact.hpp"
 #include "contact/parallel_bond.hpp"
 #include "contact/smooth_joint.hpp"
-#include "model/vec.hpp"
+#include "contact/vec.hpp"
 
 namespace rj {
 

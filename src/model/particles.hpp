@@ -4,7 +4,7 @@
 #include <span>
 #include <vector>
 
-#include "model/vec.hpp"
+#include "contact/vec.hpp"
 
 namespace rj {
 

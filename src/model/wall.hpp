@@ -4,7 +4,7 @@
 // points to.
 #include <string>
 
-#include "model/vec.hpp"
+#include "contact/vec.hpp"
 
 namespace rj {
 

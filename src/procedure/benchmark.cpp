@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <omp.h>
 
-#include "io/model_state.hpp"
+#include "state/model_state.hpp"
 #include "procedure/bonding.hpp"
 #include "procedure/compression.hpp"
 #include "solve/cycle.hpp"

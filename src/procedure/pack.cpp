@@ -21,14 +21,6 @@ double mean_wall_stress(const Model& m) {
   return sum / static_cast<double>(m.walls.size());
 }
 
-std::string porosity_bounds_message(const std::string& name, double porosity) {
-  std::ostringstream msg;
-  msg.precision(10); // a value just past a bound must not read as the bound
-  msg << name << " must lie between " << kPorosityBounds.first << " and " << kPorosityBounds.second
-      << ", not " << porosity;
-  return msg.str();
-}
-
 double mean_sphere_volume(double rmin, double rmax) {
   // E[r^3] for r uniform on [rmin, rmax].
   const double er3 = rmax > rmin ? (std::pow(rmax, 4) - std::pow(rmin, 4)) / (4.0 * (rmax - rmin))

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "io/model_state.hpp"
+#include "state/model_state.hpp"
 
 namespace rj {
 

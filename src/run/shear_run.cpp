@@ -9,8 +9,8 @@
 
 #include "io/atomic_directory.hpp"
 #include "io/atomic_file.hpp"
-#include "io/model_state.hpp"
-#include "io/paraview_export.hpp"
+#include "state/model_state.hpp"
+#include "state/paraview_export.hpp"
 #include "io/vtk_xml.hpp"
 #include "joint/joint_surface.hpp"
 #include "run/interrupt.hpp"

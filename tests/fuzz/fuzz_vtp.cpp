@@ -8,7 +8,7 @@
 #include <string>
 
 #include "fuzz_input.hpp"
-#include "io/model_state.hpp"
+#include "state/model_state.hpp"
 #include "io/vtk_xml.hpp"
 #include "surface/import.hpp"
 

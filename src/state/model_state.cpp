@@ -1,4 +1,4 @@
-#include "io/model_state.hpp"
+#include "state/model_state.hpp"
 
 #include <cmath>
 #include <stdexcept>

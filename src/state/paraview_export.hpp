@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "io/vtk_xml.hpp"
+#include "joint/damage.hpp"
 #include "model/model.hpp"
 #include "surface/mesh.hpp"
 
@@ -54,19 +55,6 @@ vtk::PolyData cracks_polydata(const Model& m);
 vtk::PolyData walls_polydata(const Model& m);
 // damage_band_m as in crack_counts (<= 0: default_damage_band of the particles).
 vtk::PolyData surface_polydata(const Model& m, double damage_band_m = 0.0);
-
-// Asperity damage: the cracks assigned to each triangle of a joint surface. A crack belongs to
-// the triangle under (or over) it when it lies within band_m of the surface, measured
-// vertically, or is on the joint (Crack::on_joint) at any distance; a crack beyond the
-// surface's footprint goes to the triangle at the nearest point of the footprint when that
-// is within band_m in plan. Other cracks count for no triangle. band_m must be > 0.
-std::vector<int64_t> crack_counts(const TriangleMesh& surface, const std::vector<Crack>& cracks,
-                                  double band_m);
-// counts[t] / area of triangle t (m^-2); 0 for degenerate triangles.
-std::vector<double> damage_per_m2(const TriangleMesh& surface, const std::vector<int64_t>& counts);
-// The band used when none is given: four times the mean particle radius (two diameters either
-// side of the surface); 1 mm without particles.
-double default_damage_band(const std::vector<double>& radii);
 
 // Writes <stem>.bonds.vtp, <stem>.joints.vtp, <stem>.cracks.vtp, <stem>.walls.vtp and
 // <stem>.surface.vtp (each atomically) and returns their paths in that order. A stem ending

@@ -1,4 +1,4 @@
-#include "joint/insert_joint.hpp"
+#include "procedure/insert_joint.hpp"
 
 #include <algorithm>
 #include <cmath>
