@@ -14,7 +14,7 @@
 #include "io/atomic_file.hpp"
 #include "io/option_error.hpp"
 #include "model/units.hpp"
-#include "procedure/pack.hpp"
+#include "model/porosity.hpp"
 
 namespace rj {
 namespace {
