@@ -6,6 +6,7 @@
 #include <tuple>
 #include <unordered_map>
 
+#include "contact/smooth_joint.hpp"
 #include "joint/damage.hpp"
 
 namespace rj::render {
