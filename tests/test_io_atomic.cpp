@@ -22,10 +22,14 @@ struct AtomicDirectory : ::testing::Test {
   }
   void TearDown() override { fs::remove_all(root); }
   // Entries of root besides the ones named: staging or set-aside folders left behind.
-  size_t entries() const { return static_cast<size_t>(std::distance(fs::directory_iterator(root), {})); }
+  size_t entries() const {
+    return static_cast<size_t>(std::distance(fs::directory_iterator(root), {}));
+  }
 };
 
-bool always(const fs::path&) { return true; }
+bool always(const fs::path&) {
+  return true;
+}
 
 TEST_F(AtomicDirectory, AFilledFolderAppearsWithItsFilesAndNothingBeside) {
   const fs::path dir = root / "report";
@@ -42,12 +46,14 @@ TEST_F(AtomicDirectory, AFailureHalfwayLeavesNoFolderAndNamesTheUsersFolder) {
         dir,
         [](const fs::path& staging) {
           write_file_atomic(staging / "a.txt", "alpha");
-          throw std::runtime_error("cannot write " + (staging / "b.png").string() + ": No space left");
+          throw std::runtime_error("cannot write " + (staging / "b.png").string() +
+                                   ": No space left");
         },
         always);
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), "cannot write " + (dir / "b.png").string() + ": No space left");
+    EXPECT_EQ(std::string(e.what()),
+              "cannot write " + (dir / "b.png").string() + ": No space left");
   }
   EXPECT_FALSE(fs::exists(dir));
   EXPECT_EQ(entries(), 0u);

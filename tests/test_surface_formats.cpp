@@ -307,10 +307,11 @@ TEST(SurfaceFormats, BrokenPlyHeadersAreRefusedInOneLine) {
   EXPECT_EQ(message("no-end.ply", "ply\nelement vertex 3\nend_header\n"),
             file + ": malformed PLY header: line 2: 'element' before the format line");
   // A count the file cannot hold: assimp would size its arrays by it first.
-  EXPECT_EQ(message("no-end.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n"
-                                  "property float x\nend_header\n0123"),
-            file + ": malformed PLY header: element 'vertex' counts 4000000000 but the file holds 4 "
-                   "bytes after the header");
+  EXPECT_EQ(
+      message("no-end.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n"
+                            "property float x\nend_header\n0123"),
+      file + ": malformed PLY header: element 'vertex' counts 4000000000 but the file holds 4 "
+             "bytes after the header");
   EXPECT_EQ(message("ply-content.stl", vertices + faces + body),
             (dir.path / "ply-content.stl").string() +
                 ": malformed PLY header: line 9: unknown keyword '0'");
@@ -332,7 +333,11 @@ TEST(SurfaceFormats, AFileThatAbortsTheMeshReaderIsAnErrorLine) {
     FAIL() << "imported";
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
-    EXPECT_EQ(m.rfind((dir.path / "broken.off").string() + ": cannot read as a mesh (stopped by signal 6 (Aborted)", 0), 0u) << m;
+    EXPECT_EQ(m.rfind((dir.path / "broken.off").string() +
+                          ": cannot read as a mesh (stopped by signal 6 (Aborted)",
+                      0),
+              0u)
+        << m;
     EXPECT_EQ(m.find('\n'), std::string::npos) << m;
   }
 }

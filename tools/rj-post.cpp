@@ -74,8 +74,9 @@ int body(int argc, char** argv) {
   if (fs::exists(out_dir) && !fs::is_directory(out_dir))
     throw std::runtime_error("-o " + out_dir.string() + ": exists and is not a directory");
   if (fs::is_directory(out_dir) && !replaceable_report(out_dir))
-    throw std::runtime_error("-o " + out_dir.string() +
-                             ": holds files and no report.html; give a new or an earlier report's folder");
+    throw std::runtime_error(
+        "-o " + out_dir.string() +
+        ": holds files and no report.html; give a new or an earlier report's folder");
   if (!vm.count("runs"))
     throw std::invalid_argument("no run or series directory given (see rj-post --help)");
 

@@ -22,10 +22,12 @@ fs::path beside(const fs::path& dir, const char* what) {
 }
 
 // The staging folder's name in a message is the user's folder.
-std::string as_user_sees(const std::string& message, const std::string& staging, const std::string& dir) {
+std::string as_user_sees(const std::string& message, const std::string& staging,
+                         const std::string& dir) {
   std::string out;
   size_t from = 0;
-  for (size_t at = message.find(staging); at != std::string::npos; at = message.find(staging, from)) {
+  for (size_t at = message.find(staging); at != std::string::npos;
+       at = message.find(staging, from)) {
     out.append(message, from, at - from).append(dir);
     from = at + staging.size();
   }
@@ -50,7 +52,8 @@ void write_directory_atomic(const fs::path& dir, const std::function<void(const 
   if (exists && !fs::is_directory(target, ec))
     throw std::runtime_error(target.string() + ": exists and is not a folder");
   if (exists && !replaceable(target))
-    throw std::runtime_error(target.string() + ": exists and holds something else; give a new folder");
+    throw std::runtime_error(target.string() +
+                             ": exists and holds something else; give a new folder");
   if (!target.parent_path().empty() && !fs::is_directory(target.parent_path(), ec))
     throw std::runtime_error("cannot create " + target.string() + ": no folder " +
                              target.parent_path().string());

@@ -1,5 +1,6 @@
 #include "io/isolated.hpp"
 
+#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -28,22 +29,24 @@ void answer(int fd, char kind, const std::string& bytes) {
   }
 }
 
-} // namespace
-
 // The last line the child wrote on stderr (assimp's own account of an abort), trimmed.
-static std::string last_line(const std::string& err) {
+std::string last_line(const std::string& err) {
   size_t end = err.find_last_not_of(" \r\n");
   if (end == std::string::npos) return {};
   const size_t begin = err.rfind('\n', end);
-  std::string line = err.substr(begin == std::string::npos ? 0 : begin + 1, end + 1 - (begin == std::string::npos ? 0 : begin + 1));
+  std::string line = err.substr(begin == std::string::npos ? 0 : begin + 1,
+                                end + 1 - (begin == std::string::npos ? 0 : begin + 1));
   if (line.size() > 200) line = line.substr(0, 200) + "...";
   return line;
 }
 
+} // namespace
+
 std::string run_isolated(const std::function<std::string()>& produce, double timeout_s) {
   int out[2], err[2];
-  if (::pipe(out) != 0) throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(errno));
-  if (::pipe(err) != 0) {
+  if (::pipe2(out, O_CLOEXEC) != 0)
+    throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(errno));
+  if (::pipe2(err, O_CLOEXEC) != 0) {
     const int e = errno;
     ::close(out[0]);
     ::close(out[1]);
@@ -61,7 +64,8 @@ std::string run_isolated(const std::function<std::string()>& produce, double tim
     ::dup2(err[1], STDERR_FILENO); // the parent tells what the reader said, in its one line
     // The child dies of its own faults plainly, for the parent to report: not through handlers
     // it inherited (a tool's interrupt handling, a sanitizer's or fuzzer's crash reports).
-    for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGINT, SIGTERM}) ::signal(sig, SIG_DFL);
+    for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGINT, SIGTERM})
+      ::signal(sig, SIG_DFL);
     ::close(err[1]);
     try {
       answer(out[1], 0, produce());
@@ -80,7 +84,8 @@ std::string run_isolated(const std::function<std::string()>& produce, double tim
   pollfd p[2] = {{out[0], POLLIN, 0}, {err[0], POLLIN, 0}};
   int open = 2;
   while (open > 0) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) {
       timed_out = true;
       break;
@@ -117,10 +122,12 @@ std::string run_isolated(const std::function<std::string()>& produce, double tim
   }
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
-    throw std::runtime_error("stopped by signal " + std::to_string(sig) + " (" + ::strsignal(sig) + ")" + because);
+    throw std::runtime_error("stopped by signal " + std::to_string(sig) + " (" + ::strsignal(sig) +
+                             ")" + because);
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || got.empty())
-    throw std::runtime_error("stopped with exit code " + std::to_string(WEXITSTATUS(status)) + because);
+    throw std::runtime_error("stopped with exit code " + std::to_string(WEXITSTATUS(status)) +
+                             because);
   if (got[0] == 1) throw std::runtime_error(got.substr(1));
   return got.substr(1);
 }

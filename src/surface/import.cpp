@@ -133,7 +133,8 @@ struct MergedScene {
     at += sizeof n;
     if (n > (in.size() - at) / sizeof(T)) throw std::runtime_error("mesh reader: short answer");
     v.resize(n);
-    if (n > 0) std::memcpy(static_cast<void*>(v.data()), in.data() + at, n * sizeof(T)); // not on null
+    if (n > 0)
+      std::memcpy(static_cast<void*>(v.data()), in.data() + at, n * sizeof(T)); // not on null
     at += n * sizeof(T);
   }
   std::string to_bytes() const {
@@ -210,7 +211,8 @@ ImportedMesh import_mesh(const std::filesystem::path& path) {
       check_ply_header(head, std::filesystem::file_size(path), path.string());
     // Assimp runs in a child process (io/isolated.hpp): a file that crashes or hangs it gives
     // an error line. The child sends back the merged mesh.
-    const double timeout_s = 60.0 + 2.0 * static_cast<double>(std::filesystem::file_size(path)) / 1e6;
+    const double timeout_s =
+        60.0 + 2.0 * static_cast<double>(std::filesystem::file_size(path)) / 1e6;
     std::string bytes;
     try {
       bytes = run_isolated([&] { return merged_scene(path); }, timeout_s);

@@ -12,7 +12,7 @@ namespace rj {
 namespace {
 
 constexpr std::array<std::string_view, 16> kTypes = {
-    "char", "uchar", "short", "ushort", "int", "uint", "float", "double",
+    "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
     "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
 
 bool is_type(const std::string& t) {
@@ -62,7 +62,8 @@ void check_ply_header(std::string_view bytes, uint64_t file_size, const std::str
     if (w[0] == "comment" || w[0] == "obj_info") continue;
     if (w[0] == "format") {
       if (format) fail(where + "a second format line");
-      if (w.size() != 3 || (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian"))
+      if (w.size() != 3 ||
+          (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian"))
         fail(where + "not 'format ascii|binary_little_endian|binary_big_endian VERSION'");
       format = true;
       continue;
@@ -84,8 +85,10 @@ void check_ply_header(std::string_view bytes, uint64_t file_size, const std::str
     if (w[0] == "property") {
       if (elements.empty()) fail(where + "a property before any element");
       const bool list = w.size() >= 2 && w[1] == "list";
-      if (list ? (w.size() != 5 || !is_type(w[2]) || !is_type(w[3])) : (w.size() != 3 || !is_type(w[1])))
-        fail(where + "not 'property TYPE NAME' nor 'property list TYPE TYPE NAME' with known types");
+      if (list ? (w.size() != 5 || !is_type(w[2]) || !is_type(w[3]))
+               : (w.size() != 3 || !is_type(w[1])))
+        fail(where +
+             "not 'property TYPE NAME' nor 'property list TYPE TYPE NAME' with known types");
       ++elements.back().properties;
       continue;
     }

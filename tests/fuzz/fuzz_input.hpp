@@ -13,7 +13,8 @@
 namespace rj::fuzz {
 
 // The input written to a file of this process with the given extension (readers dispatch on it).
-inline std::filesystem::path as_file(const uint8_t* data, size_t size, const std::string& extension) {
+inline std::filesystem::path as_file(const uint8_t* data, size_t size,
+                                     const std::string& extension) {
   static const std::filesystem::path dir = [] {
     const std::filesystem::path shm("/dev/shm");
     return std::filesystem::is_directory(shm) ? shm : std::filesystem::temp_directory_path();

@@ -22,6 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     std::fprintf(stderr, "%s\n", e.what());
     rj::fuzz::broken("a material that parsed does not parse once written");
   }
-  if (rj::material_file_text(again) != written) rj::fuzz::broken("a written material does not round-trip");
+  if (rj::material_file_text(again) != written)
+    rj::fuzz::broken("a written material does not round-trip");
   return 0;
 }

@@ -12,7 +12,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
   static const std::array<const char*, 4> kExtensions = {".stl", ".ply", ".obj", ".off"};
-  const auto file = rj::fuzz::as_file(data + 1, size - 1, kExtensions[data[0] % kExtensions.size()]);
+  const auto file =
+      rj::fuzz::as_file(data + 1, size - 1, kExtensions[data[0] % kExtensions.size()]);
   try {
     const rj::ImportedMesh in = rj::import_mesh(file);
     const rj::TriangleMesh& mesh = in.mesh;

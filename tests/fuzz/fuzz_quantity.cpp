@@ -17,7 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   double value = 0.0;
   try {
     value = rj::parse_quantity(text, dim);
-    if (!std::isfinite(value)) rj::fuzz::broken("parse_quantity returned a value that is not finite");
+    if (!std::isfinite(value))
+      rj::fuzz::broken("parse_quantity returned a value that is not finite");
     single = true;
   } catch (const std::invalid_argument&) {
   }
@@ -25,8 +26,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::vector<double> list = rj::parse_quantity_list(text, dim);
     if (list.empty()) rj::fuzz::broken("parse_quantity_list returned no value without refusing");
     for (double v : list)
-      if (!std::isfinite(v)) rj::fuzz::broken("parse_quantity_list returned a value that is not finite");
-    if (single && text.find(',') == std::string_view::npos && (list.size() != 1 || list[0] != value))
+      if (!std::isfinite(v))
+        rj::fuzz::broken("parse_quantity_list returned a value that is not finite");
+    if (single && text.find(',') == std::string_view::npos &&
+        (list.size() != 1 || list[0] != value))
       rj::fuzz::broken("a list of one quantity differs from the quantity");
   } catch (const std::invalid_argument&) {
   }

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "fuzz_input.hpp"
-#include "state/model_state.hpp"
 #include "io/vtk_xml.hpp"
+#include "state/model_state.hpp"
 #include "surface/import.hpp"
 
 namespace {
@@ -26,7 +26,8 @@ void check_state(const rj::vtk::PolyData& data, const std::filesystem::path& fil
   } catch (const std::runtime_error&) {
     return;
   }
-  const std::filesystem::path once = file.string() + ".once.vtp", twice = file.string() + ".twice.vtp";
+  const std::filesystem::path once = file.string() + ".once.vtp",
+                              twice = file.string() + ".twice.vtp";
   rj::save_model(once, m);
   try {
     rj::save_model(twice, rj::load_model(once));
@@ -51,7 +52,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (!v.allFinite()) rj::fuzz::broken("load_surface returned a vertex that is not finite");
     for (const auto& t : mesh.triangles)
       for (int k = 0; k < 3; ++k)
-        if (t[k] >= mesh.vertices.size()) rj::fuzz::broken("load_surface returned a triangle indexing past its vertices");
+        if (t[k] >= mesh.vertices.size())
+          rj::fuzz::broken("load_surface returned a triangle indexing past its vertices");
   } catch (const std::runtime_error&) {
   }
   return 0;
