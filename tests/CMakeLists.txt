@@ -1,5 +1,11 @@
 # One GoogleTest executable per tests/test_*.cpp, each test registered with ctest.
 include(GoogleTest)
+# Seconds per test; the sanitized build runs 3-5 times slower, and its long physics tests with it.
+if(RJ_SANITIZE)
+  set(RJ_TEST_TIMEOUT 3600)
+else()
+  set(RJ_TEST_TIMEOUT 600)
+endif()
 file(GLOB RJ_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${RJ_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -9,7 +15,7 @@ foreach(src ${RJ_TESTS})
                                              RJ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   # ctest runs one test per core (-j nproc): each on one thread, since OpenMP threads that
   # outnumber the cores stall at every barrier. Tests of thread independence set their own.
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${RJ_TEST_TIMEOUT}
                        ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
 
