@@ -26,7 +26,8 @@ for name in "${names[@]}"; do
     -print_final_stats=1 2> "build-fuzz/fuzz-$name.log" || status=1
   grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "build-fuzz/fuzz-$name.log" |
     sed "s/^/$name: /"
-  ASAN_OPTIONS=detect_leaks=0 build-fuzz/bin/fuzz_$name -merge=1 "$corpus" "$work" \
+  ASAN_OPTIONS=detect_leaks=0 build-fuzz/bin/fuzz_$name -merge=1 -artifact_prefix="$crashes/" \
+    "$corpus" "$work" \
     2> "build-fuzz/merge-$name.log" || status=1
   echo "$name: corpus $(ls "$corpus" | wc -l) inputs; crashes $(ls "$crashes" | wc -l)"
 done
