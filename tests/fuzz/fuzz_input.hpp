@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 #include <string_view>
 #include <unistd.h>
@@ -20,6 +21,15 @@ inline std::filesystem::path as_file(const uint8_t* data, size_t size,
     return std::filesystem::is_directory(shm) ? shm : std::filesystem::temp_directory_path();
   }();
   const std::filesystem::path path = dir / ("rj-fuzz-" + std::to_string(getpid()) + extension);
+  // Removed when the process ends normally (a replay in the suite leaves nothing behind).
+  static struct Written {
+    std::set<std::filesystem::path> paths;
+    ~Written() {
+      std::error_code ec;
+      for (const auto& p : paths) std::filesystem::remove(p, ec);
+    }
+  } written;
+  written.paths.insert(path);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;

@@ -35,7 +35,10 @@ void check_state(const rj::vtk::PolyData& data, const std::filesystem::path& fil
     std::fprintf(stderr, "%s\n", e.what());
     rj::fuzz::broken("a state that loaded does not load once saved");
   }
-  if (bytes_of(once) != bytes_of(twice)) rj::fuzz::broken("a saved state does not round-trip");
+  const bool same = bytes_of(once) == bytes_of(twice);
+  std::filesystem::remove(once);
+  std::filesystem::remove(twice);
+  if (!same) rj::fuzz::broken("a saved state does not round-trip");
 }
 
 } // namespace
