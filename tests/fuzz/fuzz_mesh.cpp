@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "check_mesh.hpp"
 #include "fuzz_input.hpp"
 #include "surface/import.hpp"
 
@@ -15,14 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const auto file =
       rj::fuzz::as_file(data + 1, size - 1, kExtensions[data[0] % kExtensions.size()]);
   try {
-    const rj::ImportedMesh in = rj::import_mesh(file);
-    const rj::TriangleMesh& mesh = in.mesh;
-    for (const auto& v : mesh.vertices)
-      if (!v.allFinite()) rj::fuzz::broken("import_mesh returned a vertex that is not finite");
-    for (const auto& t : mesh.triangles)
-      for (int k = 0; k < 3; ++k)
-        if (t[k] >= mesh.vertices.size())
-          rj::fuzz::broken("import_mesh returned a triangle indexing past its vertices");
+    rj::fuzz::check_mesh(rj::import_mesh(file).mesh);
   } catch (const std::runtime_error&) {
   }
   return 0;

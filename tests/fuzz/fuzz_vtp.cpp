@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "check_mesh.hpp"
 #include "fuzz_input.hpp"
 #include "io/vtk_xml.hpp"
 #include "state/model_state.hpp"
@@ -50,13 +51,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (const std::runtime_error&) {
   }
   try {
-    const rj::TriangleMesh mesh = rj::load_surface(file);
-    for (const auto& v : mesh.vertices)
-      if (!v.allFinite()) rj::fuzz::broken("load_surface returned a vertex that is not finite");
-    for (const auto& t : mesh.triangles)
-      for (int k = 0; k < 3; ++k)
-        if (t[k] >= mesh.vertices.size())
-          rj::fuzz::broken("load_surface returned a triangle indexing past its vertices");
+    rj::fuzz::check_mesh(rj::load_surface(file));
   } catch (const std::runtime_error&) {
   }
   return 0;
