@@ -8,6 +8,7 @@
 
 #include "contact/smooth_joint.hpp"
 #include "joint/damage.hpp"
+#include "state/state_arrays.hpp"
 
 namespace rj::render {
 
@@ -15,6 +16,8 @@ namespace {
 
 // The colour of surfaces and particles when nothing is mapped: light enough to show shading.
 constexpr Rgb kPlain{200, 200, 200};
+
+const std::string radius_name(state_array::radius.name);
 
 std::vector<double> as_doubles(const vtk::DataArray& a) {
   return std::visit(
@@ -130,6 +133,20 @@ void check_tuples(const std::vector<double>& values, int comps, size_t n, const 
                              std::to_string(n));
 }
 
+// The same for an array of the state table: its name and width come from the entry.
+template <class T, int C>
+std::vector<double> field_values(const vtk::PolyData& state, const state_array::Array<T, C>& a,
+                                 const std::string& why) {
+  return field_values(state, std::string(a.name), C, why);
+}
+template <class T, int C>
+std::vector<double> field_values(const vtk::PolyData& state, const state_array::Array<T, C>& a,
+                                 size_t n, const std::string& why) {
+  std::vector<double> v = field_values(state, a, why);
+  check_tuples(v, C, n, std::string(a.name));
+  return v;
+}
+
 // The particles of a state: centres and radii (empty when the file has none).
 struct StateParticles {
   std::vector<Vec3> centres;
@@ -148,8 +165,8 @@ struct StateParticles {
 
 StateParticles particles_of(const vtk::PolyData& state) {
   StateParticles p;
-  if (state.point_count() == 0 || !state.find_point_array("radius_m")) return p;
-  const vtk::DataArray& radius = point_array_sized(state, "radius_m");
+  if (state.point_count() == 0 || !state.find_point_array(radius_name)) return p;
+  const vtk::DataArray& radius = point_array_sized(state, radius_name);
   if (radius.components != 1)
     throw std::runtime_error("point array 'radius_m' must have one component");
   p.radii = as_doubles(radius);
@@ -180,9 +197,10 @@ Scene damage_scene(const vtk::PolyData& state, const StateColouring& colouring) 
   StateParticles p = particles_of(state);
   if (p.centres.empty())
     throw std::runtime_error("nothing to draw: no particles (points with radius_m)");
-  const std::vector<double> ids = scalar_values(point_array_sized(state, "id"));
+  const std::vector<double> ids =
+      scalar_values(point_array_sized(state, std::string(state_array::id.name)));
   const std::vector<double> cracks =
-      field_values(state, "crack_particle_ids", 2, "the particles of broken bonds");
+      field_values(state, state_array::crack_particle_ids, "the particles of broken bonds");
   std::unordered_map<int64_t, size_t> index;
   index.reserve(ids.size());
   for (size_t i = 0; i < ids.size(); ++i) index[static_cast<int64_t>(ids[i])] = i;
@@ -204,9 +222,10 @@ Scene damage_scene(const vtk::PolyData& state, const StateColouring& colouring) 
 
 // The joint surface of a model state, when it has one.
 std::optional<TriangleMesh> joint_surface_of(const vtk::PolyData& state) {
-  if (!state.find_field_array("joint_surface_triangles")) return std::nullopt;
-  const std::vector<double> v = field_values(state, "joint_surface_vertices_m", 3, "");
-  const std::vector<double> t = field_values(state, "joint_surface_triangles", 3, "");
+  if (!state.find_field_array(std::string(state_array::joint_surface_triangles.name)))
+    return std::nullopt;
+  const std::vector<double> v = field_values(state, state_array::joint_surface_vertices, "");
+  const std::vector<double> t = field_values(state, state_array::joint_surface_triangles, "");
   TriangleMesh mesh;
   mesh.vertices.resize(v.size() / 3);
   for (size_t k = 0; k < mesh.vertices.size(); ++k)
@@ -233,19 +252,15 @@ Mesh to_mesh(const TriangleMesh& t) {
 
 std::vector<Crack> cracks_of(const vtk::PolyData& state) {
   const std::string why = "where the cracks are";
-  const std::vector<double> pos = field_values(state, "crack_position_m", 3, why);
+  const std::vector<double> pos = field_values(state, state_array::crack_position, why);
   const size_t n = pos.size() / 3;
-  const std::vector<double> normal = field_values(state, "crack_normal", 3, why);
-  const std::vector<double> size = field_values(state, "crack_size_m", 1, why);
-  const std::vector<double> mode = field_values(state, "crack_mode", 1, why);
-  check_tuples(normal, 3, n, "crack_normal");
-  check_tuples(size, 1, n, "crack_size_m");
-  check_tuples(mode, 1, n, "crack_mode");
+  const std::vector<double> normal = field_values(state, state_array::crack_normal, n, why);
+  const std::vector<double> size = field_values(state, state_array::crack_size, n, why);
+  const std::vector<double> mode = field_values(state, state_array::crack_mode, n, why);
+  // Older states have no crack_on_joint: none of their cracks is on the joint.
   std::vector<double> on_joint(n, 0.0);
-  if (state.find_field_array("crack_on_joint")) {
-    on_joint = field_values(state, "crack_on_joint", 1, why);
-    check_tuples(on_joint, 1, n, "crack_on_joint");
-  }
+  if (state.find_field_array(std::string(state_array::crack_on_joint.name)))
+    on_joint = field_values(state, state_array::crack_on_joint, n, why);
   std::vector<Crack> cracks(n);
   for (size_t k = 0; k < n; ++k) {
     Crack& c = cracks[k];
@@ -295,12 +310,10 @@ Scene joint_state_scene(const vtk::PolyData& state) {
   if (p.centres.empty())
     throw std::runtime_error("nothing to draw: no particles (points with radius_m)");
   const std::string why = "the smooth joints";
-  const std::vector<double> ends = field_values(state, "smooth_joint_particles", 2, why);
+  const std::vector<double> ends = field_values(state, state_array::smooth_joint_particles, why);
   const size_t n = ends.size() / 2;
-  const std::vector<double> normal = field_values(state, "smooth_joint_normal", 3, why);
-  const std::vector<double> st = field_values(state, "smooth_joint_state", 1, why);
-  check_tuples(normal, 3, n, "smooth_joint_normal");
-  check_tuples(st, 1, n, "smooth_joint_state");
+  const std::vector<double> normal = field_values(state, state_array::smooth_joint_normal, n, why);
+  const std::vector<double> st = field_values(state, state_array::smooth_joint_state, n, why);
   Scene scene;
   scene.frame = p.bounds();
   Discs discs;
@@ -344,10 +357,9 @@ Scene joint_damage_scene(const vtk::PolyData& state, const StateColouring& colou
     throw std::runtime_error("no joint surface (field arrays joint_surface_vertices_m and "
                              "joint_surface_triangles)");
   const std::vector<Crack> cracks = cracks_of(state);
-  const double band = colouring.damage_band_m > 0.0 ? colouring.damage_band_m
-                                                    : default_damage_band(p.radii);
-  const std::vector<double> damage =
-      damage_per_m2(*surface, crack_counts(*surface, cracks, band));
+  const double band =
+      colouring.damage_band_m > 0.0 ? colouring.damage_band_m : default_damage_band(p.radii);
+  const std::vector<double> damage = damage_per_m2(*surface, crack_counts(*surface, cracks, band));
   Scene scene;
   scene.frame = p.bounds();
   ColourBar bar;
@@ -398,10 +410,137 @@ std::vector<double> scalar_values(const vtk::DataArray& array) {
   return out;
 }
 
+namespace {
+
+Vec3 point_of(const vtk::PolyData& state, size_t i) {
+  return {state.points[3 * i], state.points[3 * i + 1], state.points[3 * i + 2]};
+}
+
+// The particles as spheres (centres and radii; colours come later).
+Spheres spheres_of(const vtk::PolyData& state) {
+  const vtk::DataArray& radius_array = point_array_sized(state, radius_name);
+  if (radius_array.components != 1)
+    throw std::runtime_error("point array 'radius_m' must have one component");
+  Spheres spheres;
+  spheres.radii = as_doubles(radius_array);
+  spheres.centres.resize(state.point_count());
+  for (size_t i = 0; i < spheres.centres.size(); ++i) {
+    spheres.centres[i] = point_of(state, i);
+    if (!(spheres.radii[i] > 0.0) || !std::isfinite(spheres.radii[i]))
+      throw std::runtime_error("particle " + std::to_string(i) + " has radius_m " +
+                               std::to_string(spheres.radii[i]) + " (must be positive)");
+  }
+  return spheres;
+}
+
+// The polygons as one mesh over all the points.
+Mesh mesh_of(const vtk::PolyData& state) {
+  Mesh mesh;
+  mesh.points.resize(state.point_count());
+  for (size_t i = 0; i < mesh.points.size(); ++i) mesh.points[i] = point_of(state, i);
+  mesh.connectivity = state.polys.connectivity;
+  mesh.offsets = state.polys.offsets;
+  return mesh;
+}
+
+// Polylines as their segments; segment k belongs to line cell line_cell[k].
+Lines lines_of(const vtk::PolyData& state, std::vector<size_t>& line_cell) {
+  Lines lines;
+  lines.points.resize(state.point_count());
+  for (size_t i = 0; i < lines.points.size(); ++i) lines.points[i] = point_of(state, i);
+  int64_t begin = 0;
+  for (size_t c = 0; c < state.lines.size(); ++c) {
+    const int64_t end = state.lines.offsets[c];
+    for (int64_t j = begin; j + 1 < end; ++j) {
+      lines.segments.push_back({state.lines.connectivity[static_cast<size_t>(j)],
+                                state.lines.connectivity[static_cast<size_t>(j + 1)]});
+      line_cell.push_back(c);
+    }
+    begin = end;
+  }
+  lines.width_px = 2.0;
+  return lines;
+}
+
+// What a state holds to be drawn, before it is coloured.
+struct StateGeometry {
+  bool has_particles = false, has_polygons = false;
+  Spheres spheres;
+  Mesh mesh;
+  Lines lines;
+  std::vector<size_t> line_cell;
+};
+
+// Colours every item by the values of the array `by` (point or cell data), with one range
+// over everything drawn.
+void colour_by_values(const vtk::PolyData& state, const StateColouring& colouring, StateGeometry& g,
+                      Scene& scene) {
+  const std::string& by = colouring.by;
+  std::vector<double> particle_values, mesh_values, line_cell_values;
+  if (g.has_particles) particle_values = scalar_values(point_array_sized(state, by));
+  if (g.has_polygons)
+    mesh_values = cell_values(state, state.polys, state.verts.size() + state.lines.size(), by);
+  if (state.lines.size() > 0)
+    line_cell_values = cell_values(state, state.lines, state.verts.size(), by);
+  std::pair<double, double> range;
+  if (colouring.range) {
+    range = *colouring.range;
+    if (!(range.second > range.first)) throw std::runtime_error("colour range must have min < max");
+  } else {
+    std::vector<double> all = particle_values;
+    all.insert(all.end(), mesh_values.begin(), mesh_values.end());
+    all.insert(all.end(), line_cell_values.begin(), line_cell_values.end());
+    range = finite_range(all);
+  }
+  const vtk::DataArray* a = state.find_point_array(by);
+  if (!a) a = state.find_cell_array(by);
+  ColourBar bar;
+  bar.title = a && a->components > 1 ? "|" + by + "|" : by;
+  bar.min = range.first;
+  bar.max = range.second;
+  g.spheres.colours = map_values(particle_values, bar.map, bar.min, bar.max);
+  g.mesh.colours = map_values(mesh_values, bar.map, bar.min, bar.max);
+  for (size_t c : g.line_cell)
+    g.lines.colours.push_back(bar.map.map(line_cell_values[c], bar.min, bar.max));
+  scene.colour_bar = bar;
+}
+
+// Colours every item by the side of the joint it is on, with a legend of the sides present.
+void colour_by_side(const vtk::PolyData& state, StateGeometry& g, Scene& scene) {
+  const std::vector<double> side =
+      scalar_values(point_array_sized(state, std::string(state_array::side.name)));
+  bool below = false, above = false, neither = false;
+  auto note = [&](double v) {
+    (v < 0 ? below : v > 0 ? above : neither) = true;
+    return side_colour(v);
+  };
+  if (g.has_particles) {
+    g.spheres.colours.resize(side.size());
+    for (size_t i = 0; i < side.size(); ++i) g.spheres.colours[i] = note(side[i]);
+  }
+  // Polygons and segments take their first point's side: sides are labelled per point
+  // (check_cells saw to it that every polygon has one).
+  if (g.has_polygons) {
+    int64_t begin = 0;
+    for (int64_t end : g.mesh.offsets) {
+      g.mesh.colours.push_back(
+          note(side[static_cast<size_t>(g.mesh.connectivity[static_cast<size_t>(begin)])]));
+      begin = end;
+    }
+  }
+  for (const auto& seg : g.lines.segments)
+    g.lines.colours.push_back(note(side[static_cast<size_t>(seg[0])]));
+  if (below) scene.legend.push_back({"below joint", categorical(0)});
+  if (above) scene.legend.push_back({"above joint", categorical(1)});
+  if (neither) scene.legend.push_back({"no side", Colormap::nan_colour()});
+}
+
+} // namespace
+
 Scene state_scene(const vtk::PolyData& state, const StateColouring& colouring) {
   if (colouring.by == "displacement") {
     StateColouring c = colouring;
-    c.by = "displacement_m";
+    c.by = std::string(state_array::displacement.name);
     return state_scene(state, c);
   }
   auto scaled = [](Scene scene) {
@@ -413,10 +552,11 @@ Scene state_scene(const vtk::PolyData& state, const StateColouring& colouring) {
   if (colouring.by == "joint-state") return scaled(joint_state_scene(state));
   if (colouring.by == "joint-damage") return scaled(joint_damage_scene(state, colouring));
   const size_t n = state.point_count();
-  const bool has_particles = n > 0 && state.find_point_array("radius_m") != nullptr;
-  const bool has_polygons = state.polys.size() > 0;
+  StateGeometry g;
+  g.has_particles = n > 0 && state.find_point_array(radius_name) != nullptr;
+  g.has_polygons = state.polys.size() > 0;
   const bool has_lines = state.lines.size() > 0;
-  if (!has_particles && !has_polygons && !has_lines)
+  if (!g.has_particles && !g.has_polygons && !has_lines)
     throw std::runtime_error("nothing to draw: no particles (points with radius_m), lines or "
                              "polygons (the file has point arrays: " +
                              names(state.point_data) + ")");
@@ -424,117 +564,24 @@ Scene state_scene(const vtk::PolyData& state, const StateColouring& colouring) {
   // A line of fewer than 2 points has no segment: it is drawn as nothing, and its cell value
   // (NaN when empty) colours nothing.
   check_cells(state.lines, n, "line", 0, state.verts.size());
+  if (g.has_particles) g.spheres = spheres_of(state);
+  if (g.has_polygons) g.mesh = mesh_of(state);
+  if (has_lines) g.lines = lines_of(state, g.line_cell);
 
-  const std::string& by = colouring.by;
-  const bool mapped = by != "side" && by != "none";
-  auto point = [&](size_t i) -> Vec3 {
-    return {state.points[3 * i], state.points[3 * i + 1], state.points[3 * i + 2]};
-  };
-  // Values first, for every kind, so that one range covers everything drawn.
-  std::vector<double> particle_values, mesh_values, line_cell_values;
   Scene scene;
-
-  Spheres spheres;
-  if (has_particles) {
-    const vtk::DataArray& radius_array = point_array_sized(state, "radius_m");
-    if (radius_array.components != 1)
-      throw std::runtime_error("point array 'radius_m' must have one component");
-    spheres.radii = as_doubles(radius_array);
-    spheres.centres.resize(n);
-    for (size_t i = 0; i < n; ++i) {
-      spheres.centres[i] = point(i);
-      if (!(spheres.radii[i] > 0.0) || !std::isfinite(spheres.radii[i]))
-        throw std::runtime_error("particle " + std::to_string(i) + " has radius_m " +
-                                 std::to_string(spheres.radii[i]) + " (must be positive)");
-    }
-    if (mapped) particle_values = scalar_values(point_array_sized(state, by));
-  }
-  Mesh mesh;
-  if (has_polygons) {
-    mesh.points.resize(n);
-    for (size_t i = 0; i < n; ++i) mesh.points[i] = point(i);
-    mesh.connectivity = state.polys.connectivity;
-    mesh.offsets = state.polys.offsets;
-    if (mapped)
-      mesh_values = cell_values(state, state.polys, state.verts.size() + state.lines.size(), by);
-  }
-  // Polylines become their segments; segment k belongs to cell line_cell[k].
-  Lines lines;
-  std::vector<size_t> line_cell;
-  if (has_lines) {
-    lines.points.resize(n);
-    for (size_t i = 0; i < n; ++i) lines.points[i] = point(i);
-    int64_t begin = 0;
-    for (size_t c = 0; c < state.lines.size(); ++c) {
-      const int64_t end = state.lines.offsets[c];
-      for (int64_t j = begin; j + 1 < end; ++j) {
-        lines.segments.push_back({state.lines.connectivity[static_cast<size_t>(j)],
-                                  state.lines.connectivity[static_cast<size_t>(j + 1)]});
-        line_cell.push_back(c);
-      }
-      begin = end;
-    }
-    lines.width_px = 2.0;
-    if (mapped) line_cell_values = cell_values(state, state.lines, state.verts.size(), by);
-  }
-
-  if (mapped) {
-    std::pair<double, double> range;
-    if (colouring.range) {
-      range = *colouring.range;
-      if (!(range.second > range.first))
-        throw std::runtime_error("colour range must have min < max");
-    } else {
-      std::vector<double> all = particle_values;
-      all.insert(all.end(), mesh_values.begin(), mesh_values.end());
-      all.insert(all.end(), line_cell_values.begin(), line_cell_values.end());
-      range = finite_range(all);
-    }
-    const vtk::DataArray* a = state.find_point_array(by);
-    if (!a) a = state.find_cell_array(by);
-    ColourBar bar;
-    bar.title = a && a->components > 1 ? "|" + by + "|" : by;
-    bar.min = range.first;
-    bar.max = range.second;
-    spheres.colours = map_values(particle_values, bar.map, bar.min, bar.max);
-    mesh.colours = map_values(mesh_values, bar.map, bar.min, bar.max);
-    for (size_t c : line_cell)
-      lines.colours.push_back(bar.map.map(line_cell_values[c], bar.min, bar.max));
-    scene.colour_bar = bar;
-  } else if (by == "none") {
-    spheres.colours = {kPlain};
-    mesh.colours = {kPlain};
-    lines.colours = {kPlain};
+  const std::string& by = colouring.by;
+  if (by == "none") {
+    g.spheres.colours = {kPlain};
+    g.mesh.colours = {kPlain};
+    g.lines.colours = {kPlain};
+  } else if (by == state_array::side.name) {
+    colour_by_side(state, g, scene);
   } else {
-    const std::vector<double> side = scalar_values(point_array_sized(state, "side"));
-    bool below = false, above = false, neither = false;
-    auto note = [&](double v) {
-      (v < 0 ? below : v > 0 ? above : neither) = true;
-      return side_colour(v);
-    };
-    if (has_particles) {
-      spheres.colours.resize(n);
-      for (size_t i = 0; i < n; ++i) spheres.colours[i] = note(side[i]);
-    }
-    // Polygons and segments take their first point's side: sides are labelled per point
-    // (check_cells saw to it that every polygon has one).
-    if (has_polygons) {
-      int64_t begin = 0;
-      for (int64_t end : mesh.offsets) {
-        mesh.colours.push_back(
-            note(side[static_cast<size_t>(mesh.connectivity[static_cast<size_t>(begin)])]));
-        begin = end;
-      }
-    }
-    for (const auto& seg : lines.segments)
-      lines.colours.push_back(note(side[static_cast<size_t>(seg[0])]));
-    if (below) scene.legend.push_back({"below joint", categorical(0)});
-    if (above) scene.legend.push_back({"above joint", categorical(1)});
-    if (neither) scene.legend.push_back({"no side", Colormap::nan_colour()});
+    colour_by_values(state, colouring, g, scene);
   }
-  if (has_particles) scene.spheres.push_back(std::move(spheres));
-  if (has_polygons) scene.meshes.push_back(std::move(mesh));
-  if (!lines.segments.empty()) scene.lines.push_back(std::move(lines));
+  if (g.has_particles) scene.spheres.push_back(std::move(g.spheres));
+  if (g.has_polygons) scene.meshes.push_back(std::move(g.mesh));
+  if (!g.lines.segments.empty()) scene.lines.push_back(std::move(g.lines));
   scene.scale_bar = true;
   return scene;
 }

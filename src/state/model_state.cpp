@@ -5,73 +5,95 @@
 
 #include "joint/joint_surface.hpp"
 #include "solve/neighbors.hpp"
+#include "state/state_arrays.hpp"
 
 namespace rj {
 namespace {
 
+namespace A = state_array;
+
 constexpr int64_t state_version = 1;
 
+std::vector<double> flatten(const std::vector<Vec3>& v) {
+  std::vector<double> out(3 * v.size());
+  for (size_t k = 0; k < v.size(); ++k)
+    for (int c = 0; c < 3; ++c) out[3 * k + c] = v[k][c];
+  return out;
+}
+
+std::vector<Vec3> unflatten(const std::vector<double>& f) {
+  std::vector<Vec3> v(f.size() / 3);
+  for (size_t k = 0; k < v.size(); ++k) v[k] = Vec3(f[3 * k], f[3 * k + 1], f[3 * k + 2]);
+  return v;
+}
+
+// Puts arrays where their table entry says, with its name and width.
 class Writer {
 public:
   explicit Writer(vtk::PolyData& d) : d_(d) {}
-  template <class T> void field(const std::string& name, std::vector<T> values, int comps = 1) {
-    d_.field_data.push_back({name, comps, std::move(values)});
+  template <class T, int C> void put(const A::Array<T, C>& a, std::vector<T> values) {
+    auto& holder = a.holder == A::Holder::point ? d_.point_data : d_.field_data;
+    holder.push_back({std::string(a.name), C, std::move(values)});
   }
-  void field_vec3(const std::string& name, const std::vector<Vec3>& v) {
-    field(name, flatten(v), 3);
-  }
-  void point_vec3(const std::string& name, const std::vector<Vec3>& v) {
-    d_.point_data.push_back({name, 3, flatten(v)});
-  }
-  template <class T> void point(const std::string& name, std::vector<T> values) {
-    d_.point_data.push_back({name, 1, std::move(values)});
-  }
-  static std::vector<double> flatten(const std::vector<Vec3>& v) {
-    std::vector<double> out(3 * v.size());
-    for (size_t k = 0; k < v.size(); ++k)
-      for (int c = 0; c < 3; ++c) out[3 * k + c] = v[k][c];
-    return out;
-  }
+  void put_vectors(const A::Array<double, 3>& a, const std::vector<Vec3>& v) { put(a, flatten(v)); }
 
 private:
   vtk::PolyData& d_;
 };
 
+// Takes arrays by their table entry, checking type, width and length.
 class Reader {
 public:
   Reader(const vtk::PolyData& d, std::string what) : d_(d), what_(std::move(what)) {}
 
-  template <class T>
-  const std::vector<T>& field(const std::string& name, size_t tuples, int comps = 1) const {
-    return check<T>(d_.field_array(name), tuples, comps);
+  template <class T, int C> bool has(const A::Array<T, C>& a) const { return find(a) != nullptr; }
+  // The tuples of an array whose length sets its group's (bonds, cracks, ...); its width is
+  // checked first, so that a wrong one is reported against this array, not the next.
+  template <class T, int C> size_t tuples(const A::Array<T, C>& a) const {
+    const vtk::DataArray& v = array(a);
+    if (v.components != C)
+      fail("array '" + v.name + "' has " + std::to_string(v.components) +
+           " components, expected " + std::to_string(C));
+    return v.tuples();
   }
-  std::vector<Vec3> field_vec3(const std::string& name, size_t tuples) const {
-    return unflatten(field<double>(name, tuples, 3));
+  // A point array has one tuple per particle; a field array the given count.
+  template <class T, int C> const std::vector<T>& get(const A::Array<T, C>& a) const {
+    return get(a, d_.point_count());
   }
-  template <class T> const std::vector<T>& point(const std::string& name, int comps = 1) const {
-    return check<T>(d_.point_array(name), d_.point_count(), comps);
+  template <class T, int C> const std::vector<T>& get(const A::Array<T, C>& a, size_t n) const {
+    const vtk::DataArray& v = array(a);
+    if (v.components != C || v.tuples() != n)
+      fail("array '" + v.name + "' has " + std::to_string(v.tuples()) + " tuples of " +
+           std::to_string(v.components) + " components, expected " + std::to_string(n) + " of " +
+           std::to_string(C));
+    return v.as<T>();
   }
-  std::vector<Vec3> point_vec3(const std::string& name) const {
-    return unflatten(point<double>(name, 3));
+  // The whole of a field array whose length is its own (block starts, wall names).
+  template <class T, int C> const std::vector<T>& all(const A::Array<T, C>& a) const {
+    return get(a, tuples(a));
   }
-  size_t field_tuples(const std::string& name) const { return d_.field_array(name).tuples(); }
+  std::vector<Vec3> vectors(const A::Array<double, 3>& a) const { return unflatten(get(a)); }
+  std::vector<Vec3> vectors(const A::Array<double, 3>& a, size_t n) const {
+    return unflatten(get(a, n));
+  }
+  // An optional array, or nullptr when the file has none.
+  template <class T, int C>
+  const std::vector<T>* optional(const A::Array<T, C>& a, size_t n) const {
+    return has(a) ? &get(a, n) : nullptr;
+  }
   [[noreturn]] void fail(const std::string& problem) const {
     throw std::runtime_error(what_ + ": " + problem);
   }
 
 private:
-  template <class T>
-  const std::vector<T>& check(const vtk::DataArray& a, size_t tuples, int comps) const {
-    if (a.components != comps || a.tuples() != tuples)
-      fail("array '" + a.name + "' has " + std::to_string(a.tuples()) + " tuples of " +
-           std::to_string(a.components) + " components, expected " + std::to_string(tuples) +
-           " of " + std::to_string(comps));
-    return a.as<T>();
+  template <class T, int C> const vtk::DataArray* find(const A::Array<T, C>& a) const {
+    const std::string name(a.name);
+    return a.holder == A::Holder::point ? d_.find_point_array(name) : d_.find_field_array(name);
   }
-  static std::vector<Vec3> unflatten(const std::vector<double>& f) {
-    std::vector<Vec3> v(f.size() / 3);
-    for (size_t k = 0; k < v.size(); ++k) v[k] = Vec3(f[3 * k], f[3 * k + 1], f[3 * k + 2]);
-    return v;
+  template <class T, int C> const vtk::DataArray& array(const A::Array<T, C>& a) const {
+    if (const vtk::DataArray* v = find(a)) return *v;
+    fail(std::string("missing ") + (a.holder == A::Holder::point ? "point" : "field") + " array '" +
+         std::string(a.name) + "'");
   }
   const vtk::PolyData& d_;
   std::string what_;
@@ -128,249 +150,235 @@ Material material_from(const std::vector<double>& v) {
   return m;
 }
 
-std::vector<uint8_t> join_names(const std::vector<Wall>& walls) {
-  std::vector<uint8_t> out;
-  for (const Wall& w : walls) {
-    out.insert(out.end(), w.name.begin(), w.name.end());
-    out.push_back('\n');
-  }
-  return out;
+// Particle indices i, j of a pair as stored; a pair naming a missing particle, or the same
+// one twice, fails the read.
+std::pair<uint32_t, uint32_t> pair_at(const Reader& r, const std::vector<int64_t>& ends, size_t k,
+                                      size_t particles, const char* what) {
+  const int64_t i = ends[2 * k], j = ends[2 * k + 1];
+  if (i < 0 || j < 0 || static_cast<size_t>(i) >= particles ||
+      static_cast<size_t>(j) >= particles || i == j)
+    r.fail(std::string(what) + " " + std::to_string(k) + " joins particles that do not exist");
+  return {static_cast<uint32_t>(i), static_cast<uint32_t>(j)};
 }
 
-} // namespace
+// --- writing, part by part -------------------------------------------------------------------
 
-vtk::PolyData model_to_polydata(const Model& m) {
-  vtk::PolyData d;
-  const Particles& p = m.particles;
+void put_particles(Writer& w, const Particles& p) {
   const size_t n = p.size();
-  Writer w(d);
-  d.points = Writer::flatten(p.x);
-  d.verts.connectivity.resize(n);
-  d.verts.offsets.resize(n);
-  for (size_t k = 0; k < n; ++k) {
-    d.verts.connectivity[k] = static_cast<int64_t>(k);
-    d.verts.offsets[k] = static_cast<int64_t>(k + 1);
-  }
-
-  // Particles: what ParaView shows, and what the solver needs back.
-  w.point("id", std::vector<int64_t>(p.id.begin(), p.id.end()));
-  w.point("radius_m", p.r);
-  w.point_vec3("velocity_m_per_s", p.v);
-  w.point_vec3("angular_velocity_rad_per_s", p.w);
+  w.put(A::id, std::vector<int64_t>(p.id.begin(), p.id.end()));
+  w.put(A::radius, p.r);
+  w.put_vectors(A::velocity, p.v);
+  w.put_vectors(A::angular_velocity, p.w);
   std::vector<Vec3> disp(n);
   for (size_t k = 0; k < n; ++k) disp[k] = p.x[k] - p.x0[k];
-  w.point_vec3("displacement_m", disp);
-  w.point_vec3("force_N", p.f);
-  w.point_vec3("moment_N_m", p.t);
-  w.point("side", std::vector<int32_t>(p.side.begin(), p.side.end()));
-  w.point("flags", p.flags);
-  w.point("mass_kg", p.mass);
-  w.point("inertia_kg_m2", p.inertia);
-  w.point_vec3("initial_position_m", p.x0);
-  w.point_vec3("build_position_m", p.x_ref);
-  w.point("joint_distance_m", p.joint_distance);
-
-  // Model-wide.
-  w.field("rockjoint_state", std::vector<int64_t>{state_version});
-  w.field("clock", std::vector<double>{m.time, m.dt, m.timestep_safety, m.critical_dt, m.skin});
-  w.field("clock_steps", std::vector<int64_t>{m.step, m.last_build_step, m.auto_timestep ? 1 : 0,
-                                              m.reorder ? 1 : 0});
-  w.field("seed", std::vector<uint64_t>{m.seed});
-  w.field("gravity_m_per_s2", std::vector<double>{m.gravity.x(), m.gravity.y(), m.gravity.z()}, 3);
-  w.field("material", material_values(m.material));
-  if (m.energy.on) {
-    const EnergyLedger& e = m.energy;
-    w.field("energy_J", std::vector<double>{e.started ? 1.0 : 0.0, e.boundary_work, e.friction,
-                                            e.bond_breakage, e.damping, e.kinetic, e.strain,
-                                            e.kinetic_start, e.strain_start});
-  }
-
-  // Walls.
-  const size_t nw = m.walls.size();
-  std::vector<Vec3> wp(nw), wn(nw), wv(nw), wu(nw), wf(nw);
-  std::vector<double> half(2 * nw), area(nw), friction(nw), servo(4 * nw), stiff(nw);
-  std::vector<uint8_t> finite(nw);
-  std::vector<int64_t> contacts(nw);
-  for (size_t k = 0; k < nw; ++k) {
-    const Wall& x = m.walls[k];
-    wp[k] = x.point, wn[k] = x.normal, wv[k] = x.velocity, wu[k] = x.axis_u, wf[k] = x.force;
-    half[2 * k] = x.half_u, half[2 * k + 1] = x.half_v;
-    area[k] = x.area, friction[k] = x.friction, stiff[k] = x.contact_stiffness;
-    servo[4 * k] = x.servo.active ? 1.0 : 0.0, servo[4 * k + 1] = x.servo.target_stress;
-    servo[4 * k + 2] = x.servo.relaxation, servo[4 * k + 3] = x.servo.max_speed;
-    finite[k] = x.finite ? 1 : 0;
-    contacts[k] = x.contacts;
-  }
-  w.field("wall_names", join_names(m.walls));
-  w.field_vec3("wall_point_m", wp);
-  w.field_vec3("wall_normal", wn);
-  w.field_vec3("wall_velocity_m_per_s", wv);
-  w.field_vec3("wall_axis_u", wu);
-  w.field_vec3("wall_force_N", wf);
-  w.field("wall_half_size_m", half, 2);
-  w.field("wall_area_m2", area);
-  w.field("wall_friction", friction);
-  w.field("wall_servo", servo, 4);
-  std::vector<double> servo_integral;
-  for (const Wall& x : m.walls) {
-    servo_integral.push_back(x.servo.integral_gain);
-    servo_integral.push_back(x.servo.drift);
-  }
-  w.field("wall_servo_integral", servo_integral, 2);
-  std::vector<double> servo_follow;
-  for (const Wall& x : m.walls) servo_follow.push_back(x.servo.follow);
-  w.field("wall_servo_follow", servo_follow);
-  w.field("wall_finite", finite);
-  std::vector<double> jaw, wall_stiffness;
-  for (const Wall& x : m.walls) {
-    jaw.push_back(x.jaw_radius);
-    jaw.push_back(x.jaw_half_angle);
-    wall_stiffness.push_back(x.stiffness_factor);
-  }
-  w.field("wall_jaw_radius_m_half_angle_rad", jaw, 2);
-  w.field("wall_stiffness_factor", wall_stiffness);
-  w.field("wall_contact_stiffness_N_per_m", stiff);
-  w.field("wall_contacts", contacts);
-
-  // Bonds.
-  const size_t nb = m.bonds.size();
-  std::vector<int64_t> ends(2 * nb);
-  std::vector<double> fn(nb), mt(nb), st(nb), ss(nb);
-  std::vector<Vec3> fs(nb), mb(nb);
-  std::vector<uint8_t> state(nb);
-  for (size_t k = 0; k < nb; ++k) {
-    const ParallelBond& b = m.bonds[k];
-    ends[2 * k] = b.i, ends[2 * k + 1] = b.j;
-    fn[k] = b.normal_force, mt[k] = b.twist_moment, fs[k] = b.shear_force, mb[k] = b.bending_moment;
-    st[k] = b.tensile_strength, ss[k] = b.shear_strength;
-    state[k] = static_cast<uint8_t>(b.broken);
-  }
-  w.field("bond_particles", ends, 2);
-  w.field("bond_normal_force_N", fn);
-  w.field("bond_twist_moment_N_m", mt);
-  w.field_vec3("bond_shear_force_N", fs);
-  w.field_vec3("bond_bending_moment_N_m", mb);
-  w.field("bond_tensile_strength_Pa", st);
-  w.field("bond_shear_strength_Pa", ss);
-  w.field("bond_broken_mode", state);
-
-  // Smooth joints, and the joint surface they take their normals from.
-  const size_t nj = m.smooth_joints.size();
-  std::vector<int64_t> jends(2 * nj);
-  std::vector<double> jfn(nj), jdil(nj), jst(nj), jss(nj), jov(nj), jgo(nj);
-  std::vector<Vec3> jnormal(nj), jfs(nj);
-  std::vector<uint8_t> jbonded(nj), jbroken(nj), jstate(nj);
-  for (size_t k = 0; k < nj; ++k) {
-    const SmoothJoint& sj = m.smooth_joints[k];
-    jends[2 * k] = sj.i, jends[2 * k + 1] = sj.j;
-    jnormal[k] = sj.normal, jfn[k] = sj.normal_force, jfs[k] = sj.shear_force;
-    jdil[k] = sj.dilation, jst[k] = sj.tensile_strength, jss[k] = sj.shear_strength;
-    jov[k] = sj.overlap, jgo[k] = sj.gouge_offset;
-    jbonded[k] = sj.bonded ? 1 : 0;
-    jbroken[k] = static_cast<uint8_t>(sj.broken);
-    jstate[k] = static_cast<uint8_t>(sj.state);
-  }
-  w.field("smooth_joint_particles", jends, 2);
-  w.field_vec3("smooth_joint_normal", jnormal);
-  w.field("smooth_joint_normal_force_N", jfn);
-  w.field_vec3("smooth_joint_shear_force_N", jfs);
-  w.field("smooth_joint_dilation_m", jdil);
-  w.field("smooth_joint_overlap_m", jov);
-  w.field("smooth_joint_gouge_offset_m", jgo);
-  w.field("smooth_joint_tensile_strength_Pa", jst);
-  w.field("smooth_joint_shear_strength_Pa", jss);
-  w.field("smooth_joint_bonded", jbonded);
-  w.field("smooth_joint_broken_mode", jbroken);
-  w.field("smooth_joint_state", jstate);
-  if (m.joint) {
-    const TriangleMesh& mesh = m.joint->mesh;
-    std::vector<int64_t> tri(3 * mesh.triangle_count());
-    for (size_t t = 0; t < mesh.triangle_count(); ++t)
-      for (int c = 0; c < 3; ++c) tri[3 * t + c] = mesh.triangles[t][c];
-    w.field_vec3("joint_surface_vertices_m", mesh.vertices);
-    w.field("joint_surface_triangles", tri, 3);
-  }
-
-  // Contact histories (only those carrying a shear force), and the neighbour-build record.
-  const Interactions& in = m.interactions;
-  auto put_histories = [&](const std::string& prefix, const std::vector<ContactHistory>& h) {
-    std::vector<uint64_t> keys(h.size());
-    std::vector<Vec3> f(h.size());
-    for (size_t k = 0; k < h.size(); ++k) keys[k] = h[k].key, f[k] = h[k].shear_force;
-    w.field(prefix + "_key", keys);
-    w.field_vec3(prefix + "_shear_force_N", f);
-  };
-  put_histories("contact", in.built ? pair_histories(m) : std::vector<ContactHistory>{});
-  put_histories("wall_contact", in.built ? wall_histories(m) : std::vector<ContactHistory>{});
-  w.field("neighbors_built", std::vector<uint8_t>{static_cast<uint8_t>(in.built ? 1 : 0)});
-  w.field("block_begin", std::vector<int64_t>(in.block_begin.begin(), in.block_begin.end()));
-  w.field_vec3("wall_point_at_build_m", in.wall_point_at_build);
-
-  // Cracks.
-  const size_t nc = m.cracks.size();
-  std::vector<Vec3> cp(nc), cn(nc);
-  std::vector<double> ct(nc), cs(nc);
-  std::vector<int64_t> cstep(nc), cid(2 * nc);
-  std::vector<uint8_t> cmode(nc), conj(nc);
-  for (size_t k = 0; k < nc; ++k) {
-    const Crack& c = m.cracks[k];
-    cp[k] = c.position, cn[k] = c.normal, ct[k] = c.time, cs[k] = c.size, cstep[k] = c.step;
-    cid[2 * k] = c.id_i, cid[2 * k + 1] = c.id_j;
-    cmode[k] = static_cast<uint8_t>(c.mode), conj[k] = c.on_joint ? 1 : 0;
-  }
-  w.field_vec3("crack_position_m", cp);
-  w.field_vec3("crack_normal", cn);
-  w.field("crack_time_s", ct);
-  w.field("crack_size_m", cs);
-  w.field("crack_step", cstep);
-  w.field("crack_particle_ids", cid, 2);
-  w.field("crack_mode", cmode);
-  w.field("crack_on_joint", conj);
-
-  // Applied loads.
-  const size_t nl = m.loads.size();
-  std::vector<int64_t> lp(nl);
-  std::vector<Vec3> lf(nl), lm(nl);
-  for (size_t k = 0; k < nl; ++k)
-    lp[k] = m.loads[k].particle, lf[k] = m.loads[k].force, lm[k] = m.loads[k].moment;
-  w.field("load_particle", lp);
-  w.field_vec3("load_force_N", lf);
-  w.field_vec3("load_moment_N_m", lm);
-  return d;
+  w.put_vectors(A::displacement, disp);
+  w.put_vectors(A::force, p.f);
+  w.put_vectors(A::moment, p.t);
+  w.put(A::side, std::vector<int32_t>(p.side.begin(), p.side.end()));
+  w.put(A::flags, p.flags);
+  w.put(A::mass, p.mass);
+  w.put(A::inertia, p.inertia);
+  w.put_vectors(A::initial_position, p.x0);
+  w.put_vectors(A::build_position, p.x_ref);
+  w.put(A::joint_distance, p.joint_distance);
 }
 
-Model model_from_polydata(const vtk::PolyData& d, const std::string& what) {
-  Reader r(d, what);
-  if (!d.find_field_array("rockjoint_state"))
-    r.fail("not a rockjoint model state (no 'rockjoint_state' array; is it a surface or a frame?)");
-  const int64_t version = r.field<int64_t>("rockjoint_state", 1)[0];
+void put_model_wide(Writer& w, const Model& m) {
+  w.put(A::format_version, {state_version});
+  w.put(A::clock, {m.time, m.dt, m.timestep_safety, m.critical_dt, m.skin});
+  w.put(A::clock_steps, {m.step, m.last_build_step, m.auto_timestep ? 1 : 0, m.reorder ? 1 : 0});
+  w.put(A::seed, {m.seed});
+  w.put_vectors(A::gravity, {m.gravity});
+  w.put(A::material, material_values(m.material));
+  if (m.energy.on) {
+    const EnergyLedger& e = m.energy;
+    w.put(A::energy, {e.started ? 1.0 : 0.0, e.boundary_work, e.friction, e.bond_breakage,
+                      e.damping, e.kinetic, e.strain, e.kinetic_start, e.strain_start});
+  }
+}
+
+void put_walls(Writer& w, const std::vector<Wall>& walls) {
+  std::vector<uint8_t> names, finite;
+  std::vector<Vec3> point, normal, velocity, axis_u, force;
+  std::vector<double> half, area, friction, servo, servo_integral, follow, jaw, factor, stiffness;
+  std::vector<int64_t> contacts;
+  for (const Wall& x : walls) {
+    names.insert(names.end(), x.name.begin(), x.name.end());
+    names.push_back('\n');
+    point.push_back(x.point), normal.push_back(x.normal), velocity.push_back(x.velocity);
+    axis_u.push_back(x.axis_u), force.push_back(x.force);
+    half.insert(half.end(), {x.half_u, x.half_v});
+    area.push_back(x.area), friction.push_back(x.friction);
+    servo.insert(servo.end(), {x.servo.active ? 1.0 : 0.0, x.servo.target_stress,
+                               x.servo.relaxation, x.servo.max_speed});
+    servo_integral.insert(servo_integral.end(), {x.servo.integral_gain, x.servo.drift});
+    follow.push_back(x.servo.follow);
+    finite.push_back(x.finite ? 1 : 0);
+    jaw.insert(jaw.end(), {x.jaw_radius, x.jaw_half_angle});
+    factor.push_back(x.stiffness_factor), stiffness.push_back(x.contact_stiffness);
+    contacts.push_back(x.contacts);
+  }
+  w.put(A::wall_names, names);
+  w.put_vectors(A::wall_point, point);
+  w.put_vectors(A::wall_normal, normal);
+  w.put_vectors(A::wall_velocity, velocity);
+  w.put_vectors(A::wall_axis_u, axis_u);
+  w.put_vectors(A::wall_force, force);
+  w.put(A::wall_half_size, half);
+  w.put(A::wall_area, area);
+  w.put(A::wall_friction, friction);
+  w.put(A::wall_servo, servo);
+  w.put(A::wall_servo_integral, servo_integral);
+  w.put(A::wall_servo_follow, follow);
+  w.put(A::wall_finite, finite);
+  w.put(A::wall_jaw, jaw);
+  w.put(A::wall_stiffness_factor, factor);
+  w.put(A::wall_contact_stiffness, stiffness);
+  w.put(A::wall_contacts, contacts);
+}
+
+void put_bonds(Writer& w, const std::vector<ParallelBond>& bonds) {
+  std::vector<int64_t> ends;
+  std::vector<double> fn, mt, st, ss;
+  std::vector<Vec3> fs, mb;
+  std::vector<uint8_t> mode;
+  for (const ParallelBond& b : bonds) {
+    ends.insert(ends.end(), {b.i, b.j});
+    fn.push_back(b.normal_force), mt.push_back(b.twist_moment);
+    fs.push_back(b.shear_force), mb.push_back(b.bending_moment);
+    st.push_back(b.tensile_strength), ss.push_back(b.shear_strength);
+    mode.push_back(static_cast<uint8_t>(b.broken));
+  }
+  w.put(A::bond_particles, ends);
+  w.put(A::bond_normal_force, fn);
+  w.put(A::bond_twist_moment, mt);
+  w.put_vectors(A::bond_shear_force, fs);
+  w.put_vectors(A::bond_bending_moment, mb);
+  w.put(A::bond_tensile_strength, st);
+  w.put(A::bond_shear_strength, ss);
+  w.put(A::bond_broken_mode, mode);
+}
+
+void put_smooth_joints(Writer& w, const std::vector<SmoothJoint>& joints) {
+  std::vector<int64_t> ends;
+  std::vector<double> fn, dil, ov, go, st, ss;
+  std::vector<Vec3> normal, fs;
+  std::vector<uint8_t> bonded, broken, state;
+  for (const SmoothJoint& sj : joints) {
+    ends.insert(ends.end(), {sj.i, sj.j});
+    normal.push_back(sj.normal), fn.push_back(sj.normal_force), fs.push_back(sj.shear_force);
+    dil.push_back(sj.dilation), ov.push_back(sj.overlap), go.push_back(sj.gouge_offset);
+    st.push_back(sj.tensile_strength), ss.push_back(sj.shear_strength);
+    bonded.push_back(sj.bonded ? 1 : 0);
+    broken.push_back(static_cast<uint8_t>(sj.broken));
+    state.push_back(static_cast<uint8_t>(sj.state));
+  }
+  w.put(A::smooth_joint_particles, ends);
+  w.put_vectors(A::smooth_joint_normal, normal);
+  w.put(A::smooth_joint_normal_force, fn);
+  w.put_vectors(A::smooth_joint_shear_force, fs);
+  w.put(A::smooth_joint_dilation, dil);
+  w.put(A::smooth_joint_overlap, ov);
+  w.put(A::smooth_joint_gouge_offset, go);
+  w.put(A::smooth_joint_tensile_strength, st);
+  w.put(A::smooth_joint_shear_strength, ss);
+  w.put(A::smooth_joint_bonded, bonded);
+  w.put(A::smooth_joint_broken_mode, broken);
+  w.put(A::smooth_joint_state, state);
+}
+
+void put_joint_surface(Writer& w, const TriangleMesh& mesh) {
+  std::vector<int64_t> tri;
+  for (const auto& t : mesh.triangles) tri.insert(tri.end(), t.begin(), t.end());
+  w.put_vectors(A::joint_surface_vertices, mesh.vertices);
+  w.put(A::joint_surface_triangles, tri);
+}
+
+// Contact histories (only those carrying a shear force), and the neighbour-build record.
+void put_interactions(Writer& w, const Model& m) {
+  const Interactions& in = m.interactions;
+  auto put_histories = [&](const A::Array<uint64_t, 1>& key, const A::Array<double, 3>& force,
+                           const std::vector<ContactHistory>& h) {
+    std::vector<uint64_t> keys;
+    std::vector<Vec3> f;
+    for (const ContactHistory& c : h) keys.push_back(c.key), f.push_back(c.shear_force);
+    w.put(key, keys);
+    w.put_vectors(force, f);
+  };
+  const std::vector<ContactHistory> none;
+  put_histories(A::contact_key, A::contact_shear_force, in.built ? pair_histories(m) : none);
+  put_histories(A::wall_contact_key, A::wall_contact_shear_force,
+                in.built ? wall_histories(m) : none);
+  w.put(A::neighbors_built, {static_cast<uint8_t>(in.built ? 1 : 0)});
+  w.put(A::block_begin, std::vector<int64_t>(in.block_begin.begin(), in.block_begin.end()));
+  w.put_vectors(A::wall_point_at_build, in.wall_point_at_build);
+}
+
+void put_cracks(Writer& w, const std::vector<Crack>& cracks) {
+  std::vector<Vec3> position, normal;
+  std::vector<double> time, size;
+  std::vector<int64_t> step, ids;
+  std::vector<uint8_t> mode, on_joint;
+  for (const Crack& c : cracks) {
+    position.push_back(c.position), normal.push_back(c.normal);
+    time.push_back(c.time), size.push_back(c.size), step.push_back(c.step);
+    ids.insert(ids.end(), {c.id_i, c.id_j});
+    mode.push_back(static_cast<uint8_t>(c.mode)), on_joint.push_back(c.on_joint ? 1 : 0);
+  }
+  w.put_vectors(A::crack_position, position);
+  w.put_vectors(A::crack_normal, normal);
+  w.put(A::crack_time, time);
+  w.put(A::crack_size, size);
+  w.put(A::crack_step, step);
+  w.put(A::crack_particle_ids, ids);
+  w.put(A::crack_mode, mode);
+  w.put(A::crack_on_joint, on_joint);
+}
+
+void put_loads(Writer& w, const std::vector<AppliedLoad>& loads) {
+  std::vector<int64_t> particle;
+  std::vector<Vec3> force, moment;
+  for (const AppliedLoad& l : loads)
+    particle.push_back(l.particle), force.push_back(l.force), moment.push_back(l.moment);
+  w.put(A::load_particle, particle);
+  w.put_vectors(A::load_force, force);
+  w.put_vectors(A::load_moment, moment);
+}
+
+// --- reading, part by part -------------------------------------------------------------------
+
+void check_version(const Reader& r) {
+  if (!r.has(A::format_version))
+    r.fail("not a rockjoint model state (no '" + std::string(A::format_version.name) +
+           "' array; is it a surface or a frame?)");
+  const int64_t version = r.get(A::format_version, 1)[0];
   if (version != state_version)
     r.fail("state format version " + std::to_string(version) + " is not supported (expected " +
            std::to_string(state_version) + ")");
+}
 
-  Model m;
-  Particles& p = m.particles;
+Particles read_particles(const Reader& r, const vtk::PolyData& d) {
+  Particles p;
   const size_t n = d.point_count();
   p.x.resize(n);
   for (size_t k = 0; k < n; ++k)
     p.x[k] = Vec3(d.points[3 * k], d.points[3 * k + 1], d.points[3 * k + 2]);
-  const auto& ids = r.point<int64_t>("id");
+  const auto& ids = r.get(A::id);
   p.id.assign(ids.begin(), ids.end());
-  p.r = r.point<double>("radius_m");
-  p.v = r.point_vec3("velocity_m_per_s");
-  p.w = r.point_vec3("angular_velocity_rad_per_s");
-  p.f = r.point_vec3("force_N");
-  p.t = r.point_vec3("moment_N_m");
-  const auto& side = r.point<int32_t>("side");
+  p.r = r.get(A::radius);
+  p.v = r.vectors(A::velocity);
+  p.w = r.vectors(A::angular_velocity);
+  p.f = r.vectors(A::force);
+  p.t = r.vectors(A::moment);
+  const auto& side = r.get(A::side);
   p.side.assign(side.begin(), side.end());
-  p.flags = r.point<uint8_t>("flags");
-  p.mass = r.point<double>("mass_kg");
-  p.inertia = r.point<double>("inertia_kg_m2");
-  p.x0 = r.point_vec3("initial_position_m");
-  p.x_ref = r.point_vec3("build_position_m");
+  p.flags = r.get(A::flags);
+  p.mass = r.get(A::mass);
+  p.inertia = r.get(A::inertia);
+  p.x0 = r.vectors(A::initial_position);
+  p.x_ref = r.vectors(A::build_position);
   // States written before joints existed have no distances: no particle is on a joint.
-  p.joint_distance = d.find_point_array("joint_distance_m") ? r.point<double>("joint_distance_m")
-                                                            : std::vector<double>(n, 0.0);
+  p.joint_distance = r.has(A::joint_distance) ? r.get(A::joint_distance) : std::vector(n, 0.0);
   for (size_t k = 0; k < n; ++k) {
     if (!p.x[k].allFinite() || !std::isfinite(p.r[k]) || !(p.r[k] > 0.0) || !(p.mass[k] > 0.0) ||
         !(p.inertia[k] > 0.0))
@@ -378,205 +386,249 @@ Model model_from_polydata(const vtk::PolyData& d, const std::string& what) {
              " has a non-finite position or a radius, mass "
              "or inertia that is not positive");
   }
+  return p;
+}
 
-  const auto& clock = r.field<double>("clock", 5);
+void read_model_wide(const Reader& r, Model& m) {
+  const auto& clock = r.get(A::clock, 5);
   m.time = clock[0], m.dt = clock[1], m.timestep_safety = clock[2], m.critical_dt = clock[3];
   m.skin = clock[4];
-  const auto& steps = r.field<int64_t>("clock_steps", 4);
+  const auto& steps = r.get(A::clock_steps, 4);
   m.step = steps[0], m.last_build_step = steps[1], m.auto_timestep = steps[2] != 0;
   m.reorder = steps[3] != 0;
-  m.seed = r.field<uint64_t>("seed", 1)[0];
-  const auto& g = r.field<double>("gravity_m_per_s2", 1, 3);
-  m.gravity = Vec3(g[0], g[1], g[2]);
+  m.seed = r.get(A::seed, 1)[0];
+  m.gravity = r.vectors(A::gravity, 1)[0];
   // Older files carry the shear box's block frames (frame_velocity_m_per_s): damping frames
   // now come from the bond clusters, so those are ignored.
-  m.material =
-      material_from(r.field<double>("material", r.field_tuples("material") >= 20 ? 20 : 14));
+  m.material = material_from(r.get(A::material, r.tuples(A::material) >= 20 ? 20 : 14));
   // The energy budget, when the run that wrote the file kept one.
-  if (d.find_field_array("energy_J")) {
-    const auto& e = r.field<double>("energy_J", 9);
+  if (const auto* e = r.optional(A::energy, 9)) {
     EnergyLedger& l = m.energy;
     l.on = true;
-    l.started = e[0] != 0.0;
-    l.boundary_work = e[1], l.friction = e[2], l.bond_breakage = e[3], l.damping = e[4];
-    l.kinetic = e[5], l.strain = e[6], l.kinetic_start = e[7], l.strain_start = e[8];
+    l.started = (*e)[0] != 0.0;
+    l.boundary_work = (*e)[1], l.friction = (*e)[2], l.bond_breakage = (*e)[3];
+    l.damping = (*e)[4], l.kinetic = (*e)[5], l.strain = (*e)[6];
+    l.kinetic_start = (*e)[7], l.strain_start = (*e)[8];
   }
+}
 
-  const auto& names = d.field_array("wall_names").as<uint8_t>();
-  std::vector<std::string> wall_names;
-  std::string current;
-  for (uint8_t c : names) {
-    if (c == '\n') {
-      wall_names.push_back(current);
-      current.clear();
-    } else {
-      current.push_back(static_cast<char>(c));
-    }
+std::vector<Wall> read_walls(const Reader& r) {
+  std::vector<std::string> names(1);
+  for (uint8_t c : r.all(A::wall_names)) {
+    if (c == '\n')
+      names.emplace_back();
+    else
+      names.back().push_back(static_cast<char>(c));
   }
-  const size_t nw = wall_names.size();
-  const auto wp = r.field_vec3("wall_point_m", nw), wn = r.field_vec3("wall_normal", nw),
-             wv = r.field_vec3("wall_velocity_m_per_s", nw), wu = r.field_vec3("wall_axis_u", nw),
-             wf = r.field_vec3("wall_force_N", nw);
-  const auto& half = r.field<double>("wall_half_size_m", nw, 2);
-  const auto& area = r.field<double>("wall_area_m2", nw);
-  const auto& friction = r.field<double>("wall_friction", nw);
-  const auto& servo = r.field<double>("wall_servo", nw, 4);
-  const auto& finite = r.field<uint8_t>("wall_finite", nw);
-  const auto& stiff = r.field<double>("wall_contact_stiffness_N_per_m", nw);
-  const auto& contacts = r.field<int64_t>("wall_contacts", nw);
+  names.pop_back(); // what follows the last newline is no wall
+  const size_t nw = names.size();
+  const auto point = r.vectors(A::wall_point, nw), normal = r.vectors(A::wall_normal, nw),
+             velocity = r.vectors(A::wall_velocity, nw), axis_u = r.vectors(A::wall_axis_u, nw),
+             force = r.vectors(A::wall_force, nw);
+  const auto& half = r.get(A::wall_half_size, nw);
+  const auto& area = r.get(A::wall_area, nw);
+  const auto& friction = r.get(A::wall_friction, nw);
+  const auto& servo = r.get(A::wall_servo, nw);
+  const auto& finite = r.get(A::wall_finite, nw);
+  const auto& stiffness = r.get(A::wall_contact_stiffness, nw);
+  const auto& contacts = r.get(A::wall_contacts, nw);
+  const auto* integral = r.optional(A::wall_servo_integral, nw);
+  const auto* follow = r.optional(A::wall_servo_follow, nw);
+  const auto* jaw = r.optional(A::wall_jaw, nw);
+  const auto* factor = r.optional(A::wall_stiffness_factor, nw);
+  std::vector<Wall> walls(nw);
   for (size_t k = 0; k < nw; ++k) {
-    Wall x;
-    x.name = wall_names[k];
-    x.point = wp[k], x.normal = wn[k], x.velocity = wv[k], x.axis_u = wu[k], x.force = wf[k];
+    Wall& x = walls[k];
+    x.name = names[k];
+    x.point = point[k], x.normal = normal[k], x.velocity = velocity[k], x.axis_u = axis_u[k];
+    x.force = force[k];
     x.half_u = half[2 * k], x.half_v = half[2 * k + 1];
-    x.area = area[k], x.friction = friction[k], x.contact_stiffness = stiff[k];
+    x.area = area[k], x.friction = friction[k], x.contact_stiffness = stiffness[k];
     x.servo.active = servo[4 * k] != 0.0, x.servo.target_stress = servo[4 * k + 1];
     x.servo.relaxation = servo[4 * k + 2], x.servo.max_speed = servo[4 * k + 3];
     x.finite = finite[k] != 0;
-    if (d.find_field_array("wall_servo_integral")) {
-      const auto& si = r.field<double>("wall_servo_integral", nw, 2);
-      x.servo.integral_gain = si[2 * k], x.servo.drift = si[2 * k + 1];
-    }
-    if (d.find_field_array("wall_servo_follow"))
-      x.servo.follow = r.field<double>("wall_servo_follow", nw)[k];
-    if (d.find_field_array("wall_jaw_radius_m_half_angle_rad")) {
-      const auto& jaw = r.field<double>("wall_jaw_radius_m_half_angle_rad", nw, 2);
-      x.jaw_radius = jaw[2 * k], x.jaw_half_angle = jaw[2 * k + 1];
-    }
-    if (d.find_field_array("wall_stiffness_factor"))
-      x.stiffness_factor = r.field<double>("wall_stiffness_factor", nw)[k];
+    if (integral)
+      x.servo.integral_gain = (*integral)[2 * k], x.servo.drift = (*integral)[2 * k + 1];
+    if (follow) x.servo.follow = (*follow)[k];
+    if (jaw) x.jaw_radius = (*jaw)[2 * k], x.jaw_half_angle = (*jaw)[2 * k + 1];
+    if (factor) x.stiffness_factor = (*factor)[k];
     if (!(x.stiffness_factor > 0.0) || !(x.jaw_radius >= 0.0) || !(x.jaw_half_angle >= 0.0) ||
         !std::isfinite(x.stiffness_factor + x.jaw_radius + x.jaw_half_angle))
       r.fail("wall '" + x.name + "' has a bad jaw radius, arc or contact stiffness factor");
     x.contacts = static_cast<int>(contacts[k]);
-    m.walls.push_back(x);
   }
+  return walls;
+}
 
-  const size_t nb = r.field_tuples("bond_particles");
-  const auto& ends = r.field<int64_t>("bond_particles", nb, 2);
-  const auto& fn = r.field<double>("bond_normal_force_N", nb);
-  const auto& mt = r.field<double>("bond_twist_moment_N_m", nb);
-  const auto fs = r.field_vec3("bond_shear_force_N", nb);
-  const auto mb = r.field_vec3("bond_bending_moment_N_m", nb);
-  const auto& st = r.field<double>("bond_tensile_strength_Pa", nb);
-  const auto& ss = r.field<double>("bond_shear_strength_Pa", nb);
-  const auto& state = r.field<uint8_t>("bond_broken_mode", nb);
-  m.bonds.resize(nb);
+std::vector<ParallelBond> read_bonds(const Reader& r, size_t particles) {
+  const size_t nb = r.tuples(A::bond_particles);
+  const auto& ends = r.get(A::bond_particles, nb);
+  const auto& fn = r.get(A::bond_normal_force, nb);
+  const auto& mt = r.get(A::bond_twist_moment, nb);
+  const auto fs = r.vectors(A::bond_shear_force, nb);
+  const auto mb = r.vectors(A::bond_bending_moment, nb);
+  const auto& st = r.get(A::bond_tensile_strength, nb);
+  const auto& ss = r.get(A::bond_shear_strength, nb);
+  const auto& mode = r.get(A::bond_broken_mode, nb);
+  std::vector<ParallelBond> bonds(nb);
   for (size_t k = 0; k < nb; ++k) {
-    ParallelBond& b = m.bonds[k];
-    if (ends[2 * k] < 0 || ends[2 * k + 1] < 0 || static_cast<size_t>(ends[2 * k]) >= n ||
-        static_cast<size_t>(ends[2 * k + 1]) >= n || ends[2 * k] == ends[2 * k + 1])
-      r.fail("bond " + std::to_string(k) + " joins particles that do not exist");
-    if (state[k] > 2) r.fail("bond " + std::to_string(k) + " has an unknown state");
-    b.i = static_cast<uint32_t>(ends[2 * k]), b.j = static_cast<uint32_t>(ends[2 * k + 1]);
+    ParallelBond& b = bonds[k];
+    std::tie(b.i, b.j) = pair_at(r, ends, k, particles, "bond");
+    if (mode[k] > 2) r.fail("bond " + std::to_string(k) + " has an unknown state");
     b.normal_force = fn[k], b.twist_moment = mt[k], b.shear_force = fs[k];
     b.bending_moment = mb[k], b.tensile_strength = st[k], b.shear_strength = ss[k];
-    b.broken = static_cast<CrackMode>(state[k]);
+    b.broken = static_cast<CrackMode>(mode[k]);
   }
+  return bonds;
+}
 
-  const size_t nj =
-      d.find_field_array("smooth_joint_particles") ? r.field_tuples("smooth_joint_particles") : 0;
-  if (nj > 0) {
-    const auto& jends = r.field<int64_t>("smooth_joint_particles", nj, 2);
-    const auto jnormal = r.field_vec3("smooth_joint_normal", nj);
-    const auto& jfn = r.field<double>("smooth_joint_normal_force_N", nj);
-    const auto jfs = r.field_vec3("smooth_joint_shear_force_N", nj);
-    const auto& jdil = r.field<double>("smooth_joint_dilation_m", nj);
-    const auto& jst = r.field<double>("smooth_joint_tensile_strength_Pa", nj);
-    const auto& jss = r.field<double>("smooth_joint_shear_strength_Pa", nj);
-    const auto& jbonded = r.field<uint8_t>("smooth_joint_bonded", nj);
-    const auto& jbroken = r.field<uint8_t>("smooth_joint_broken_mode", nj);
-    const auto& jstate = r.field<uint8_t>("smooth_joint_state", nj);
-    // Older files have no overlaps: the next step measures them, except a gouge grain's.
-    const std::vector<double>* jov = d.find_field_array("smooth_joint_overlap_m")
-                                         ? &r.field<double>("smooth_joint_overlap_m", nj)
-                                         : nullptr;
-    const std::vector<double>* jgo = d.find_field_array("smooth_joint_gouge_offset_m")
-                                         ? &r.field<double>("smooth_joint_gouge_offset_m", nj)
-                                         : nullptr;
-    m.smooth_joints.resize(nj);
-    for (size_t k = 0; k < nj; ++k) {
-      SmoothJoint& sj = m.smooth_joints[k];
-      if (jends[2 * k] < 0 || jends[2 * k + 1] < 0 || static_cast<size_t>(jends[2 * k]) >= n ||
-          static_cast<size_t>(jends[2 * k + 1]) >= n || jends[2 * k] == jends[2 * k + 1])
-        r.fail("smooth joint " + std::to_string(k) + " joins particles that do not exist");
-      if (jbroken[k] > 2 || jstate[k] > 3)
-        r.fail("smooth joint " + std::to_string(k) + " has an unknown state");
-      if (!jnormal[k].allFinite() || std::abs(jnormal[k].norm() - 1.0) > 1e-6)
-        r.fail("smooth joint " + std::to_string(k) + " has no unit normal");
-      sj.i = static_cast<uint32_t>(jends[2 * k]), sj.j = static_cast<uint32_t>(jends[2 * k + 1]);
-      sj.normal = jnormal[k], sj.normal_force = jfn[k], sj.shear_force = jfs[k];
-      sj.dilation = jdil[k], sj.tensile_strength = jst[k], sj.shear_strength = jss[k];
-      if (jov) sj.overlap = (*jov)[k];
-      if (jgo) sj.gouge_offset = (*jgo)[k];
-      sj.bonded = jbonded[k] != 0;
-      sj.broken = static_cast<CrackMode>(jbroken[k]);
-      sj.state = static_cast<JointState>(jstate[k]);
-    }
+std::vector<SmoothJoint> read_smooth_joints(const Reader& r, size_t particles) {
+  const size_t nj = r.has(A::smooth_joint_particles) ? r.tuples(A::smooth_joint_particles) : 0;
+  if (nj == 0) return {};
+  const auto& ends = r.get(A::smooth_joint_particles, nj);
+  const auto normal = r.vectors(A::smooth_joint_normal, nj);
+  const auto& fn = r.get(A::smooth_joint_normal_force, nj);
+  const auto fs = r.vectors(A::smooth_joint_shear_force, nj);
+  const auto& dil = r.get(A::smooth_joint_dilation, nj);
+  const auto& st = r.get(A::smooth_joint_tensile_strength, nj);
+  const auto& ss = r.get(A::smooth_joint_shear_strength, nj);
+  const auto& bonded = r.get(A::smooth_joint_bonded, nj);
+  const auto& broken = r.get(A::smooth_joint_broken_mode, nj);
+  const auto& state = r.get(A::smooth_joint_state, nj);
+  // Older files have no overlaps: the next step measures them, except a gouge grain's.
+  const auto* overlap = r.optional(A::smooth_joint_overlap, nj);
+  const auto* gouge_offset = r.optional(A::smooth_joint_gouge_offset, nj);
+  std::vector<SmoothJoint> joints(nj);
+  for (size_t k = 0; k < nj; ++k) {
+    SmoothJoint& sj = joints[k];
+    std::tie(sj.i, sj.j) = pair_at(r, ends, k, particles, "smooth joint");
+    if (broken[k] > 2 || state[k] > 3)
+      r.fail("smooth joint " + std::to_string(k) + " has an unknown state");
+    if (!normal[k].allFinite() || std::abs(normal[k].norm() - 1.0) > 1e-6)
+      r.fail("smooth joint " + std::to_string(k) + " has no unit normal");
+    sj.normal = normal[k], sj.normal_force = fn[k], sj.shear_force = fs[k];
+    sj.dilation = dil[k], sj.tensile_strength = st[k], sj.shear_strength = ss[k];
+    if (overlap) sj.overlap = (*overlap)[k];
+    if (gouge_offset) sj.gouge_offset = (*gouge_offset)[k];
+    sj.bonded = bonded[k] != 0;
+    sj.broken = static_cast<CrackMode>(broken[k]);
+    sj.state = static_cast<JointState>(state[k]);
   }
-  if (d.find_field_array("joint_surface_triangles")) {
-    const size_t nt = r.field_tuples("joint_surface_triangles");
-    const size_t nv = r.field_tuples("joint_surface_vertices_m");
-    const auto& tri = r.field<int64_t>("joint_surface_triangles", nt, 3);
-    TriangleMesh mesh;
-    mesh.vertices = r.field_vec3("joint_surface_vertices_m", nv);
-    mesh.triangles.resize(nt);
-    for (size_t t = 0; t < nt; ++t)
-      for (int c = 0; c < 3; ++c) {
-        if (tri[3 * t + c] < 0 || static_cast<size_t>(tri[3 * t + c]) >= nv)
-          r.fail("joint surface triangle " + std::to_string(t) + " names a missing vertex");
-        mesh.triangles[t][c] = static_cast<uint32_t>(tri[3 * t + c]);
-      }
-    try {
-      m.joint = std::make_shared<const JointSurface>(std::move(mesh));
-    } catch (const std::exception& e) {
-      r.fail(std::string("joint surface: ") + e.what());
-    }
-  }
+  return joints;
+}
 
-  auto get_histories = [&](const std::string& prefix) {
-    const size_t nh = r.field_tuples(prefix + "_key");
-    const auto& keys = r.field<uint64_t>(prefix + "_key", nh);
-    const auto f = r.field_vec3(prefix + "_shear_force_N", nh);
-    std::vector<ContactHistory> h(nh);
-    for (size_t k = 0; k < nh; ++k) h[k] = {keys[k], f[k]};
-    return h;
-  };
-  const auto pair_hist = get_histories("contact");
-  const auto wall_hist = get_histories("wall_contact");
-  const bool built = r.field<uint8_t>("neighbors_built", 1)[0] != 0;
-  const auto& blocks = d.field_array("block_begin").as<int64_t>();
+std::shared_ptr<const JointSurface> read_joint_surface(const Reader& r) {
+  if (!r.has(A::joint_surface_triangles)) return nullptr;
+  const size_t nt = r.tuples(A::joint_surface_triangles);
+  const auto& tri = r.get(A::joint_surface_triangles, nt);
+  TriangleMesh mesh;
+  mesh.vertices = r.vectors(A::joint_surface_vertices, r.tuples(A::joint_surface_vertices));
+  const size_t nv = mesh.vertices.size();
+  mesh.triangles.resize(nt);
+  for (size_t t = 0; t < nt; ++t)
+    for (int c = 0; c < 3; ++c) {
+      if (tri[3 * t + c] < 0 || static_cast<size_t>(tri[3 * t + c]) >= nv)
+        r.fail("joint surface triangle " + std::to_string(t) + " names a missing vertex");
+      mesh.triangles[t][c] = static_cast<uint32_t>(tri[3 * t + c]);
+    }
+  try {
+    return std::make_shared<const JointSurface>(std::move(mesh));
+  } catch (const std::exception& e) {
+    r.fail(std::string("joint surface: ") + e.what());
+  }
+}
+
+std::vector<ContactHistory> read_histories(const Reader& r, const A::Array<uint64_t, 1>& key,
+                                           const A::Array<double, 3>& force) {
+  const size_t nh = r.tuples(key);
+  const auto& keys = r.get(key, nh);
+  const auto f = r.vectors(force, nh);
+  std::vector<ContactHistory> h(nh);
+  for (size_t k = 0; k < nh; ++k) h[k] = {keys[k], f[k]};
+  return h;
+}
+
+std::vector<Crack> read_cracks(const Reader& r) {
+  const size_t nc = r.tuples(A::crack_time);
+  const auto position = r.vectors(A::crack_position, nc), normal = r.vectors(A::crack_normal, nc);
+  const auto& time = r.get(A::crack_time, nc);
+  const auto& size = r.get(A::crack_size, nc);
+  const auto& step = r.get(A::crack_step, nc);
+  const auto& ids = r.get(A::crack_particle_ids, nc);
+  const auto& mode = r.get(A::crack_mode, nc);
+  const auto& on_joint = r.get(A::crack_on_joint, nc);
+  std::vector<Crack> cracks(nc);
+  for (size_t k = 0; k < nc; ++k) {
+    Crack& c = cracks[k];
+    c.position = position[k], c.normal = normal[k], c.time = time[k], c.size = size[k];
+    c.step = step[k];
+    c.id_i = static_cast<uint32_t>(ids[2 * k]), c.id_j = static_cast<uint32_t>(ids[2 * k + 1]);
+    c.mode = static_cast<CrackMode>(mode[k]), c.on_joint = on_joint[k] != 0;
+  }
+  return cracks;
+}
+
+std::vector<AppliedLoad> read_loads(const Reader& r, size_t particles) {
+  const size_t nl = r.tuples(A::load_particle);
+  const auto& particle = r.get(A::load_particle, nl);
+  const auto force = r.vectors(A::load_force, nl), moment = r.vectors(A::load_moment, nl);
+  std::vector<AppliedLoad> loads;
+  for (size_t k = 0; k < nl; ++k) {
+    if (particle[k] < 0 || static_cast<size_t>(particle[k]) >= particles)
+      r.fail("a load acts on a missing particle");
+    loads.push_back({static_cast<uint32_t>(particle[k]), force[k], moment[k]});
+  }
+  return loads;
+}
+
+} // namespace
+
+vtk::PolyData model_to_polydata(const Model& m) {
+  vtk::PolyData d;
+  const size_t n = m.particles.size();
+  d.points = flatten(m.particles.x);
+  d.verts.connectivity.resize(n);
+  d.verts.offsets.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    d.verts.connectivity[k] = static_cast<int64_t>(k);
+    d.verts.offsets[k] = static_cast<int64_t>(k + 1);
+  }
+  Writer w(d);
+  put_particles(w, m.particles);
+  put_model_wide(w, m);
+  put_walls(w, m.walls);
+  put_bonds(w, m.bonds);
+  put_smooth_joints(w, m.smooth_joints);
+  if (m.joint) put_joint_surface(w, m.joint->mesh);
+  put_interactions(w, m);
+  put_cracks(w, m.cracks);
+  put_loads(w, m.loads);
+  return d;
+}
+
+Model model_from_polydata(const vtk::PolyData& d, const std::string& what) {
+  const Reader r(d, what);
+  check_version(r);
+  Model m;
+  m.particles = read_particles(r, d);
+  const size_t n = m.particles.size();
+  read_model_wide(r, m);
+  m.walls = read_walls(r);
+  m.bonds = read_bonds(r, n);
+  m.smooth_joints = read_smooth_joints(r, n);
+  m.joint = read_joint_surface(r);
+  const auto pair_history = read_histories(r, A::contact_key, A::contact_shear_force);
+  const auto wall_history = read_histories(r, A::wall_contact_key, A::wall_contact_shear_force);
+  const bool built = r.get(A::neighbors_built, 1)[0] != 0;
+  const auto& blocks = r.all(A::block_begin);
   m.interactions.block_begin.assign(blocks.begin(), blocks.end());
   m.interactions.wall_point_at_build =
-      r.field_vec3("wall_point_at_build_m", r.field_tuples("wall_point_at_build_m"));
-
-  const size_t nc = r.field_tuples("crack_time_s");
-  const auto cp = r.field_vec3("crack_position_m", nc), cn = r.field_vec3("crack_normal", nc);
-  const auto& ct = r.field<double>("crack_time_s", nc);
-  const auto& cs = r.field<double>("crack_size_m", nc);
-  const auto& cstep = r.field<int64_t>("crack_step", nc);
-  const auto& cid = r.field<int64_t>("crack_particle_ids", nc, 2);
-  const auto& cmode = r.field<uint8_t>("crack_mode", nc);
-  const auto& conj = r.field<uint8_t>("crack_on_joint", nc);
-  m.cracks.resize(nc);
-  for (size_t k = 0; k < nc; ++k) {
-    Crack& c = m.cracks[k];
-    c.position = cp[k], c.normal = cn[k], c.time = ct[k], c.size = cs[k], c.step = cstep[k];
-    c.id_i = static_cast<uint32_t>(cid[2 * k]), c.id_j = static_cast<uint32_t>(cid[2 * k + 1]);
-    c.mode = static_cast<CrackMode>(cmode[k]), c.on_joint = conj[k] != 0;
-  }
-
-  const size_t nl = r.field_tuples("load_particle");
-  const auto& lp = r.field<int64_t>("load_particle", nl);
-  const auto lf = r.field_vec3("load_force_N", nl), lm = r.field_vec3("load_moment_N_m", nl);
-  for (size_t k = 0; k < nl; ++k) {
-    if (lp[k] < 0 || static_cast<size_t>(lp[k]) >= n) r.fail("a load acts on a missing particle");
-    m.loads.push_back({static_cast<uint32_t>(lp[k]), lf[k], lm[k]});
-  }
-
+      r.vectors(A::wall_point_at_build, r.tuples(A::wall_point_at_build));
+  m.cracks = read_cracks(r);
+  m.loads = read_loads(r, n);
   if (built) {
     try {
-      restore_neighbors(m, pair_hist, wall_hist);
+      restore_neighbors(m, pair_history, wall_history);
     } catch (const std::exception& e) {
       r.fail(e.what());
     }

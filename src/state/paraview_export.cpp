@@ -8,6 +8,7 @@
 
 #include "joint/damage.hpp"
 #include "joint/joint_surface.hpp"
+#include "state/state_arrays.hpp"
 #include "surface/locator.hpp"
 
 namespace rj::paraview {
@@ -46,8 +47,9 @@ PairPoints pair_points(vtk::PolyData& d, const Particles& p,
     d.lines.connectivity.push_back(pp.new_index[j]);
     d.lines.offsets.push_back(static_cast<int64_t>(d.lines.connectivity.size()));
   }
-  d.point_data.push_back({"id", 1, ids});
-  d.point_data.push_back({"radius_m", 1, radii});
+  // The same names as the state's particles, so one ParaView filter serves both.
+  d.point_data.push_back({std::string(state_array::id.name), 1, ids});
+  d.point_data.push_back({std::string(state_array::radius.name), 1, radii});
   return pp;
 }
 
@@ -249,7 +251,7 @@ vtk::PolyData walls_polydata(const Model& m) {
   d.cell_data.push_back({"velocity_m_per_s", 3, velocity});
   d.cell_data.push_back({"finite", 1, finite});
   d.cell_data.push_back({"contacts", 1, contacts});
-  d.field_data.push_back({"wall_names", 1, names});
+  d.field_data.push_back({std::string(state_array::wall_names.name), 1, names});
   return d;
 }
 
