@@ -126,23 +126,32 @@ double touching_per_particle(const Model& m) {
   return p.size() ? 2.0 * static_cast<double>(n) / static_cast<double>(p.size()) : 0.0;
 }
 
-} // namespace
+// The areas over which the six walls of a box [0, L] measure their stresses.
+void set_box_wall_areas(Model& m, const Vec3& L) {
+  m.walls[0].area = m.walls[1].area = L.y() * L.z();
+  m.walls[2].area = m.walls[3].area = L.x() * L.z();
+  m.walls[4].area = m.walls[5].area = L.x() * L.y();
+}
 
-Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* report,
-               const Progress& progress) {
+// --- the phases of pack_box --------------------------------------------------------------
+
+void check_spec(const BoxPacking& spec) {
   if (!(spec.rmin > 0.0) || !(spec.ratio >= 1.0))
     throw std::invalid_argument("packing: rmin must be positive and the radius ratio at least 1");
   if (!porosity_in_bounds(spec.porosity))
     throw std::invalid_argument(porosity_bounds_message("packing: porosity", spec.porosity));
   if (!(spec.initial_scale > 0.0 && spec.initial_scale <= 1.0))
     throw std::invalid_argument("packing: the initial radius scale must lie in (0, 1]");
-  const double rmax = spec.rmin * spec.ratio;
-  if (spec.size.minCoeff() < 4.0 * rmax)
+  if (spec.size.minCoeff() < 4.0 * spec.rmin * spec.ratio)
     throw std::invalid_argument("packing: the box must be at least 4 largest radii across");
+}
 
+// Six fixed walls around the box [0, L], with a model frictionless while it packs, as in PFC
+// genesis.
+Model walled_box(const Material& material, const BoxPacking& spec) {
   Model m;
   m.material = material;
-  m.material.contact.friction = 0.0; // frictionless while packing, as in PFC genesis
+  m.material.contact.friction = 0.0;
   // A lighter local damping while packing lets the growing particles rearrange into a denser
   // jammed packing; under the usual 0.7 the jamming porosity rises with the packing's size.
   if (spec.damping >= 0.0) m.material.damping = spec.damping;
@@ -155,43 +164,45 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
   m.walls.push_back(Wall::plane("y+", Vec3(0, L.y(), 0), -Vec3::UnitY()));
   m.walls.push_back(Wall::plane("z-", Vec3(0, 0, 0), Vec3::UnitZ()));
   m.walls.push_back(Wall::plane("z+", Vec3(0, 0, L.z()), -Vec3::UnitZ()));
-  m.walls[0].area = m.walls[1].area = L.y() * L.z();
-  m.walls[2].area = m.walls[3].area = L.x() * L.z();
-  m.walls[4].area = m.walls[5].area = L.x() * L.y();
+  set_box_wall_areas(m, L);
+  return m;
+}
 
-  // Draw final radii until their volume fills the solid fraction of the box.
-  Random rnd(mix64(spec.seed));
-  const double box_volume = L.prod();
-  const double solid_target = (1.0 - spec.porosity) * box_volume;
+// Final radii, uniform on [rmin, rmax], drawn until their volume fills the solid fraction of
+// the box.
+std::vector<double> draw_radii(const BoxPacking& spec, Random& rnd) {
+  const double solid_target = (1.0 - spec.porosity) * spec.size.prod();
   std::vector<double> radius;
   double solid = 0.0;
   while (solid < solid_target) {
-    const double r = rnd.uniform(spec.rmin, rmax);
+    const double r = rnd.uniform(spec.rmin, spec.rmin * spec.ratio);
     radius.push_back(r);
     solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
   }
-  place_particles(m, radius, spec.initial_scale, L, rnd);
-  if (progress) {
-    std::ostringstream msg;
-    msg << "packing " << radius.size() << " particles in a " << L.x() << " x " << L.y() << " x "
-        << L.z() << " m box";
-    progress(msg.str());
-  }
+  return radius;
+}
 
-  Particles& p = m.particles;
+// A packing while it settles: every radius is the same multiple (scale) of its drawn one.
+struct GrowingPacking {
+  Model m;
+  std::vector<double> radius; // drawn, by particle id
+  double density;
+  double rmax;
   // The core, where the walls' ordered layers do not reach: stress and porosity are measured
   // there.
-  const Vec3 core_lo = Vec3::Constant(2.0 * rmax), core_hi = L - Vec3::Constant(2.0 * rmax);
-  const double target = spec.isotropic_stress;
+  Vec3 core_lo, core_hi;
+  double scale;          // radii = scale x drawn radii
+  double scale_at_build; // at the last neighbour-list build
+  int64_t build_seen;
   int64_t steps = 0;
-  double scale = spec.initial_scale; // radii = scale x drawn radii
-  double scale_at_build = scale;     // at the last neighbour-list build
-  int64_t build_seen = m.last_build_step;
-  auto set_scale = [&](double s) {
+  int64_t settle_start = 0; // steps when the radius scaling began
+
+  void set_scale(double s) {
+    Particles& p = m.particles;
     for (size_t k = 0; k < p.size(); ++k) {
       // Radii are drawn in id order; particles are reordered at neighbour builds.
       p.r[k] = s * radius[p.id[k]];
-      p.set_density(k, material.density);
+      p.set_density(k, density);
     }
     scale = s;
     // The lists hold pairs closer than the skin at the last build; grown radii use up part
@@ -200,45 +211,17 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
     for (size_t k = 0; k < p.size(); ++k) moved = std::max(moved, (p.x[k] - p.x_ref[k]).norm());
     if (2.0 * moved + 2.0 * std::max(0.0, scale - scale_at_build) * rmax > 0.6 * m.skin)
       invalidate_neighbors(m);
-  };
-  auto run = [&](int64_t n) {
+  }
+  void run(int64_t n) {
     cycle(m, n);
     steps += n;
     if (m.last_build_step != build_seen) build_seen = m.last_build_step, scale_at_build = scale;
-  };
-
-  // Radius growth with fixed walls, in stages of equal porosity decrements (each stage's
-  // uniform multiplier from the current and the stage's box porosity), to a box porosity
-  // below the jamming one: the packing ends overcompressed and the scaling below relaxes it.
-  double stress = 0.0;
-  const double n_start = 1.0 - (1.0 - spec.porosity) * std::pow(spec.initial_scale, 3);
-  const double n_end = spec.porosity - spec.overcompression;
-  for (int stage = 1; stage <= spec.expansion_stages; ++stage) {
-    const double n_stage = n_start + (n_end - n_start) * stage / spec.expansion_stages;
-    const double n_now = 1.0 - (1.0 - spec.porosity) * std::pow(scale, 3);
-    set_scale(scale * std::cbrt((1.0 - n_stage) / (1.0 - n_now)));
-    run(spec.steps_per_stage);
-    // Past jamming: a frictionless packing is isostatic at 6 contacts per particle.
-    if (touching_per_particle(m) > spec.jammed_contacts) break;
   }
-  stress = region_contact_stress(m, core_lo, core_hi);
-  if (progress) {
-    std::ostringstream msg;
-    msg << "radii grown to " << scale << " of the drawn ones in " << steps << " steps; core stress "
-        << stress << " Pa";
-    progress(msg.str());
-  }
-
-  // Radius scaling to the isotropic stress, in two parts. First, from the overcompressed
-  // packing, rounds of a few hundred steps, each ended by a uniform radius multiplier from a
-  // secant on the last two rounds' core stresses (about linear in the scale). Then, within a
-  // decade of the requested stress, where a frictionless packing creeps (its stress relaxes
-  // at a fixed scale as it rearranges), a small correction every 50 steps with the gain of
-  // the affine stiffness of the contacts (an upper bound of the packing's, so it cannot
-  // overshoot), until the stress has stayed within the tolerance for 300 steps.
-  double ratio = 1.0;
-  // Mean core stress and its affine derivative with respect to ln(scale).
-  auto affine_stiffness = [&] {
+  double core_stress() const { return region_contact_stress(m, core_lo, core_hi); }
+  // The derivative of the mean core stress with respect to ln(scale) if the packing deformed
+  // affinely: an upper bound of the packing's, which rearranges.
+  double affine_stiffness() const {
+    const Particles& p = m.particles;
     double sum = 0.0;
     for (const Pair& pr : m.interactions.pairs) {
       const Vec3 branch = p.x[pr.j] - p.x[pr.i];
@@ -251,39 +234,73 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
       sum += m.material.contact.normal_stiffness(p.r[pr.i], p.r[pr.j]) * d * d;
     }
     return sum / (3.0 * (core_hi - core_lo).prod());
-  };
-  int rounds = 0;
-  const int64_t settle_start = steps;
+  }
+};
+
+// Radius growth with fixed walls, in stages of equal porosity decrements (each stage's
+// uniform multiplier from the current and the stage's box porosity), to a box porosity
+// below the jamming one: the packing ends overcompressed and the scaling below relaxes it.
+// Returns the core stress.
+double grow_past_jamming(GrowingPacking& g, const BoxPacking& spec) {
+  const double n_start = 1.0 - (1.0 - spec.porosity) * std::pow(spec.initial_scale, 3);
+  const double n_end = spec.porosity - spec.overcompression;
+  for (int stage = 1; stage <= spec.expansion_stages; ++stage) {
+    const double n_stage = n_start + (n_end - n_start) * stage / spec.expansion_stages;
+    const double n_now = 1.0 - (1.0 - spec.porosity) * std::pow(g.scale, 3);
+    g.set_scale(g.scale * std::cbrt((1.0 - n_stage) / (1.0 - n_now)));
+    g.run(spec.steps_per_stage);
+    // Past jamming: a frictionless packing is isostatic at 6 contacts per particle.
+    if (touching_per_particle(g.m) > spec.jammed_contacts) break;
+  }
+  return g.core_stress();
+}
+
+// Radius scaling to the isotropic stress, first part: from the overcompressed packing, rounds
+// of a few hundred steps, each ended by a uniform radius multiplier from a secant on the last
+// two rounds' core stresses (about linear in the scale), until the stress is within a decade
+// of the target. Returns the core stress; counts the rounds.
+double scale_down_to_target(GrowingPacking& g, const BoxPacking& spec, double stress, int& rounds,
+                            const Progress& progress) {
+  const double target = spec.isotropic_stress;
   double prev_s = 0.0, prev_p = -1.0;
-  while (steps - settle_start < spec.max_settle_steps / 2) {
+  while (g.steps - g.settle_start < spec.max_settle_steps / 2) {
     double last = -1.0;
     for (int64_t k = 0; k < spec.steps_per_round; k += 100) {
-      run(100);
-      stress = region_contact_stress(m, core_lo, core_hi);
+      g.run(100);
+      stress = g.core_stress();
       if (k >= 100 && std::abs(stress - last) < 0.02 * stress) break;
       last = stress;
     }
     ++rounds;
     if (progress) {
       std::ostringstream msg;
-      msg << "radius scale " << scale << ": core stress " << stress << " Pa";
+      msg << "radius scale " << g.scale << ": core stress " << stress << " Pa";
       progress(msg.str());
     }
     if (stress < 10.0 * target) break;
-    const double stiff = affine_stiffness() + stress;
-    double next = scale * (1.0 + (target - stress) / stiff); // affine: too small a step
-    if (prev_p > stress && scale < prev_s)
-      next = scale + (target - stress) * (scale - prev_s) / (stress - prev_p);
-    next = std::clamp(next, 0.97 * scale, scale);
-    prev_s = scale, prev_p = stress;
-    set_scale(next);
+    const double stiff = g.affine_stiffness() + stress;
+    double next = g.scale * (1.0 + (target - stress) / stiff); // affine: too small a step
+    if (prev_p > stress && g.scale < prev_s)
+      next = g.scale + (target - stress) * (g.scale - prev_s) / (stress - prev_p);
+    next = std::clamp(next, 0.97 * g.scale, g.scale);
+    prev_s = g.scale, prev_p = stress;
+    g.set_scale(next);
   }
+  return stress;
+}
+
+// Second part: within a decade of the requested stress, where a frictionless packing creeps
+// (its stress relaxes at a fixed scale as it rearranges), a small correction every 50 steps
+// with the gain of the affine stiffness (which cannot overshoot), until the stress has stayed
+// within the tolerance for 300 steps. Returns the core stress.
+double hold_at_target(GrowingPacking& g, const BoxPacking& spec, double stress) {
+  const double target = spec.isotropic_stress;
   std::array<double, 6> window{}; // the core stress every 50 steps, the last 300 steps'
   size_t samples = 0;
   double integral = 0.0;
-  while (steps - settle_start < spec.max_settle_steps) {
-    run(50);
-    stress = region_contact_stress(m, core_lo, core_hi);
+  while (g.steps - g.settle_start < spec.max_settle_steps) {
+    g.run(50);
+    stress = g.core_stress();
     // A packing this close to unjamming breathes: its stress swings by a few per cent over a
     // few hundred steps. Done when the mean of the last 300 steps' samples is within the
     // tolerance and none of them is off by more than twice it.
@@ -301,38 +318,32 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
     // above does not carry the radii past the target (the packing would unjam).
     if ((target - stress) * integral < 0.0) integral = 0.0;
     integral = std::clamp(integral + 0.25 * (target - stress), -10.0 * target, 10.0 * target);
-    const double stiff = affine_stiffness() + stress;
+    const double stiff = g.affine_stiffness() + stress;
     const double factor = stiff > 0.0 ? (0.5 * (target - stress) + integral) / stiff : 1e-4;
-    set_scale(scale * (1.0 + std::clamp(factor, -2e-3, 2e-3)));
+    g.set_scale(g.scale * (1.0 + std::clamp(factor, -2e-3, 2e-3)));
   }
-  ratio = unbalanced_force_ratio(m);
-  if (progress) {
-    std::ostringstream msg;
-    msg << "radius scale " << scale << ": core stress " << stress << " Pa, unbalanced ratio "
-        << ratio;
-    progress(msg.str());
-  }
+  return stress;
+}
 
-  const double wall_stress = mean_wall_stress(m);
-  // Scale the whole geometry back so the radii are the drawn ones: overlaps and stiffnesses
-  // scale with the lengths, so forces go with the square of the lengths and the stresses stay.
-  const double back = 1.0 / scale;
+// Scales the whole geometry back so the radii are the drawn ones: overlaps and stiffnesses
+// scale with the lengths, so forces go with the square of the lengths and the stresses stay.
+// Returns the factor.
+double back_to_drawn_radii(GrowingPacking& g) {
+  Particles& p = g.m.particles;
+  const double back = 1.0 / g.scale;
   for (size_t k = 0; k < p.size(); ++k) {
     p.x[k] *= back;
-    p.r[k] = radius[p.id[k]];
-    p.set_density(k, material.density);
+    p.r[k] = g.radius[p.id[k]];
+    p.set_density(k, g.density);
   }
-  for (Wall& w : m.walls) w.point *= back;
-  const Vec3 box = L * back;
-  m.walls[0].area = m.walls[1].area = box.y() * box.z();
-  m.walls[2].area = m.walls[3].area = box.x() * box.z();
-  m.walls[4].area = m.walls[5].area = box.x() * box.y();
-  if (report) report->box = box;
-  const Vec3 core_lo_final = core_lo * back, core_hi_final = core_hi * back;
+  for (Wall& w : g.m.walls) w.point *= back;
+  return back;
+}
 
-  const double porosity_before = region_porosity(p, core_lo_final, core_hi_final);
-  // Floaters carry no load: remove them (those with fewer than min_contacts neighbours
-  // closer than floater_gap, walls included).
+// Floaters carry no load: removes them (those with fewer than min_contacts neighbours closer
+// than floater_gap, walls included) and returns how many there were.
+size_t remove_floaters(Model& m, const BoxPacking& spec) {
+  Particles& p = m.particles;
   rebuild_neighbors(m, true);
   std::vector<int> counts(p.size(), 0);
   for (const Pair& pr : m.interactions.pairs)
@@ -351,6 +362,12 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
     p.remove_unless(keep);
     m.interactions = Interactions{};
   }
+  return removed;
+}
+
+// The packing at rest with the material's own friction and damping, its clock at zero.
+void ready_for_use(Model& m, const Material& material) {
+  Particles& p = m.particles;
   for (size_t k = 0; k < p.size(); ++k) p.v[k].setZero(), p.w[k].setZero();
   p.x0 = p.x;
   m.material.contact.friction = material.contact.friction;
@@ -359,31 +376,90 @@ Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* 
   m.time = 0.0;
   m.step = 0;
   m.last_build_step = 0;
+}
+
+} // namespace
+
+Model pack_box(const Material& material, const BoxPacking& spec, PackingReport* report,
+               const Progress& progress) {
+  check_spec(spec);
+  const Vec3 L = spec.size;
+  GrowingPacking g{walled_box(material, spec),
+                   {},
+                   material.density,
+                   spec.rmin * spec.ratio,
+                   Vec3::Zero(),
+                   Vec3::Zero(),
+                   spec.initial_scale,
+                   spec.initial_scale,
+                   0};
+  Random rnd(mix64(spec.seed));
+  g.radius = draw_radii(spec, rnd);
+  place_particles(g.m, g.radius, spec.initial_scale, L, rnd);
+  g.build_seen = g.m.last_build_step;
+  g.core_lo = Vec3::Constant(2.0 * g.rmax), g.core_hi = L - Vec3::Constant(2.0 * g.rmax);
   if (progress) {
     std::ostringstream msg;
-    msg << "settled in " << rounds << " radius scalings, " << steps << " steps: core stress "
-        << stress << " Pa (target " << target << "), core porosity " << porosity_before << " ("
-        << region_porosity(p, core_lo_final, core_hi_final) << " after removing floaters), "
-        << removed << " floaters removed";
+    msg << "packing " << g.radius.size() << " particles in a " << L.x() << " x " << L.y() << " x "
+        << L.z() << " m box";
+    progress(msg.str());
+  }
+
+  double stress = grow_past_jamming(g, spec);
+  if (progress) {
+    std::ostringstream msg;
+    msg << "radii grown to " << g.scale << " of the drawn ones in " << g.steps
+        << " steps; core stress " << stress << " Pa";
+    progress(msg.str());
+  }
+  int rounds = 0;
+  g.settle_start = g.steps;
+  stress = scale_down_to_target(g, spec, stress, rounds, progress);
+  stress = hold_at_target(g, spec, stress);
+  const double ratio = unbalanced_force_ratio(g.m);
+  if (progress) {
+    std::ostringstream msg;
+    msg << "radius scale " << g.scale << ": core stress " << stress << " Pa, unbalanced ratio "
+        << ratio;
+    progress(msg.str());
+  }
+
+  const double wall_stress = mean_wall_stress(g.m);
+  const double back = back_to_drawn_radii(g);
+  Model& m = g.m;
+  const Vec3 box = L * back;
+  set_box_wall_areas(m, box);
+  if (report) report->box = box;
+  const Vec3 core_lo = g.core_lo * back, core_hi = g.core_hi * back;
+  const double porosity_before = region_porosity(m.particles, core_lo, core_hi);
+  const size_t removed = remove_floaters(m, spec);
+  ready_for_use(m, material);
+  if (progress) {
+    std::ostringstream msg;
+    msg << "settled in " << rounds << " radius scalings, " << g.steps << " steps: core stress "
+        << stress << " Pa (target " << spec.isotropic_stress << "), core porosity "
+        << porosity_before << " (" << region_porosity(m.particles, core_lo, core_hi)
+        << " after removing floaters), " << removed << " floaters removed";
     progress(msg.str());
   }
 
   if (report) {
+    const Particles& p = m.particles;
     report->particles = p.size();
     report->floaters_removed = removed;
-    report->porosity = region_porosity(p, core_lo_final, core_hi_final);
+    report->porosity = region_porosity(p, core_lo, core_hi);
     report->box_porosity = 1.0 - solid_volume(p) / box.prod();
     const std::vector<int> c = contact_counts(m, false);
     double sum = 0;
     for (int v : c) sum += v;
     report->contact_coordination = p.size() ? sum / static_cast<double>(p.size()) : 0.0;
-    report->steps = steps;
+    report->steps = g.steps;
     report->scaling_rounds = rounds;
     report->unbalanced_ratio = ratio;
-    report->isotropic_stress = region_contact_stress(m, core_lo_final, core_hi_final);
+    report->isotropic_stress = region_contact_stress(m, core_lo, core_hi);
     report->wall_stress = wall_stress;
   }
-  return m;
+  return std::move(g.m);
 }
 
 } // namespace rj
