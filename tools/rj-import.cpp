@@ -36,7 +36,7 @@ double positive(const po::variables_map& vm, const std::string& option, rj::Dime
   return v;
 }
 
-int body(int argc, char** argv) {
+po::options_description options() {
   po::options_description options("Options");
   options.add_options()("input", po::value<std::string>(),
                         "mesh file (STL, OBJ, PLY, OFF, glTF/GLB, 3MF, VTP, ...)")(
@@ -66,10 +66,94 @@ int body(int argc, char** argv) {
       "sinusoid: amplitude")("hurst", po::value<double>(), "fractal: Hurst exponent in (0, 1]")(
       "rms", po::value<std::string>(), "fractal: rms height")(
       "seed", po::value<uint64_t>()->default_value(1), "fractal: random seed");
+  return options;
+}
+
+// --synthetic KIND and the options of that kind.
+rj::SyntheticSpec synthetic_spec(const po::variables_map& vm) {
+  rj::SyntheticSpec s;
+  s.kind = rj::synthetic_kind_from_name(vm["synthetic"].as<std::string>());
+  if (!vm.count("size") || !vm.count("resolution"))
+    throw po::error("--synthetic needs --size LENGTH,WIDTH and --resolution H");
+  std::tie(s.length, s.width) = pair_of_lengths(vm, "size");
+  s.resolution = positive(vm, "resolution", rj::Dimension::length);
+  auto require = [&](const char* o) {
+    if (!vm.count(o))
+      throw po::error("--synthetic " + vm["synthetic"].as<std::string>() + " needs --" + o);
+  };
+  auto only_for = [&](const char* o, bool allowed) {
+    if (vm.count(o) && !allowed)
+      throw po::error(std::string("--") + o + " does not apply to --synthetic " +
+                      vm["synthetic"].as<std::string>());
+  };
+  using K = rj::SyntheticKind;
+  only_for("angle", s.kind == K::sawtooth);
+  only_for("asymmetric", s.kind == K::sawtooth);
+  only_for("wavelength", s.kind == K::sawtooth || s.kind == K::sinusoid);
+  only_for("amplitude", s.kind == K::sinusoid);
+  only_for("hurst", s.kind == K::fractal);
+  only_for("rms", s.kind == K::fractal);
+  if (s.kind == K::sawtooth) {
+    require("angle");
+    require("wavelength");
+    s.angle = rj::cli::quantity(vm, "angle", rj::Dimension::angle);
+    s.wavelength = positive(vm, "wavelength", rj::Dimension::length);
+    s.asymmetric = vm.count("asymmetric") > 0;
+  } else if (s.kind == K::sinusoid) {
+    require("amplitude");
+    require("wavelength");
+    s.amplitude = rj::cli::quantity(vm, "amplitude", rj::Dimension::length);
+    s.wavelength = positive(vm, "wavelength", rj::Dimension::length);
+  } else if (s.kind == K::fractal) {
+    require("hurst");
+    require("rms");
+    s.hurst = vm["hurst"].as<double>();
+    s.rms = positive(vm, "rms", rj::Dimension::length);
+    s.seed = vm["seed"].as<uint64_t>();
+  }
+  return s;
+}
+
+// INPUT and how to read its coordinates.
+void file_input(const po::variables_map& vm, rj::SurfaceJob& job) {
+  job.input = vm["input"].as<std::string>();
+  if (vm.count("units") && vm.count("scale")) throw po::error("give --units or --scale, not both");
+  if (vm.count("units")) {
+    const std::string u = vm["units"].as<std::string>();
+    if (u == "mm")
+      job.scale = 1e-3;
+    else if (u == "cm")
+      job.scale = 1e-2;
+    else if (u == "m")
+      job.scale = 1.0;
+    else
+      throw po::error("--units: '" + u + "' is not one of mm, cm, m");
+  }
+  if (vm.count("scale")) job.scale = vm["scale"].as<double>();
+  if (vm.count("shear-azimuth"))
+    job.shear_azimuth = rj::cli::quantity(vm, "shear-azimuth", rj::Dimension::angle);
+}
+
+// One line of what the surface measures.
+std::string measured(const rj::SurfaceMetrics& m) {
+  std::ostringstream s;
+  s.precision(4);
+  s << m.triangles << " triangles, " << m.extent_m.x() * 1e3 << " x " << m.extent_m.y() * 1e3
+    << " mm; Z2 " << m.profiles.z2_x << " (x) " << m.profiles.z2_y << " (y), JRC " << m.jrc_x.jrc
+    << " (x) " << m.jrc_y.jrc << " (y), Rq " << m.profiles.rq_m * 1e3 << " mm at "
+    << m.sampling_interval_m * 1e3 << " mm sampling";
+  if (!m.directional.empty())
+    s << "; theta*max/(C+1) along +x "
+      << m.directional.front().theta_max_over_c_plus_1 * 57.29577951308232 << " deg";
+  return s.str();
+}
+
+int body(int argc, char** argv) {
+  po::options_description opts = options();
   po::positional_options_description positional;
   positional.add("input", 1);
   po::variables_map vm;
-  if (!rj::cli::parse(argc, argv, tool, synopsis, options, &positional, vm)) return 0;
+  if (!rj::cli::parse(argc, argv, tool, synopsis, opts, &positional, vm)) return 0;
 
   rj::SurfaceJob job;
   const bool synthetic = vm.count("synthetic") > 0;
@@ -91,82 +175,16 @@ int body(int argc, char** argv) {
     for (const char* o : {"units", "scale", "shear-azimuth"})
       if (vm.count(o))
         throw po::error(std::string("--") + o + " applies to an INPUT file, not to --synthetic");
-    rj::SyntheticSpec s;
-    s.kind = rj::synthetic_kind_from_name(vm["synthetic"].as<std::string>());
-    if (!vm.count("size") || !vm.count("resolution"))
-      throw po::error("--synthetic needs --size LENGTH,WIDTH and --resolution H");
-    std::tie(s.length, s.width) = pair_of_lengths(vm, "size");
-    s.resolution = positive(vm, "resolution", rj::Dimension::length);
-    auto require = [&](const char* o) {
-      if (!vm.count(o))
-        throw po::error("--synthetic " + vm["synthetic"].as<std::string>() + " needs --" + o);
-    };
-    auto only_for = [&](const char* o, bool allowed) {
-      if (vm.count(o) && !allowed)
-        throw po::error(std::string("--") + o + " does not apply to --synthetic " +
-                        vm["synthetic"].as<std::string>());
-    };
-    using K = rj::SyntheticKind;
-    only_for("angle", s.kind == K::sawtooth);
-    only_for("asymmetric", s.kind == K::sawtooth);
-    only_for("wavelength", s.kind == K::sawtooth || s.kind == K::sinusoid);
-    only_for("amplitude", s.kind == K::sinusoid);
-    only_for("hurst", s.kind == K::fractal);
-    only_for("rms", s.kind == K::fractal);
-    if (s.kind == K::sawtooth) {
-      require("angle");
-      require("wavelength");
-      s.angle = rj::cli::quantity(vm, "angle", rj::Dimension::angle);
-      s.wavelength = positive(vm, "wavelength", rj::Dimension::length);
-      s.asymmetric = vm.count("asymmetric") > 0;
-    } else if (s.kind == K::sinusoid) {
-      require("amplitude");
-      require("wavelength");
-      s.amplitude = rj::cli::quantity(vm, "amplitude", rj::Dimension::length);
-      s.wavelength = positive(vm, "wavelength", rj::Dimension::length);
-    } else if (s.kind == K::fractal) {
-      require("hurst");
-      require("rms");
-      s.hurst = vm["hurst"].as<double>();
-      s.rms = positive(vm, "rms", rj::Dimension::length);
-      s.seed = vm["seed"].as<uint64_t>();
-    }
-    job.synthetic = s;
+    job.synthetic = synthetic_spec(vm);
   } else {
     for (const char* o : kind_options)
       if (vm.count(o)) throw po::error(std::string("--") + o + " applies to --synthetic only");
-    job.input = vm["input"].as<std::string>();
-    if (vm.count("units") && vm.count("scale"))
-      throw po::error("give --units or --scale, not both");
-    if (vm.count("units")) {
-      const std::string u = vm["units"].as<std::string>();
-      if (u == "mm")
-        job.scale = 1e-3;
-      else if (u == "cm")
-        job.scale = 1e-2;
-      else if (u == "m")
-        job.scale = 1.0;
-      else
-        throw po::error("--units: '" + u + "' is not one of mm, cm, m");
-    }
-    if (vm.count("scale")) job.scale = vm["scale"].as<double>();
-    if (vm.count("shear-azimuth"))
-      job.shear_azimuth = rj::cli::quantity(vm, "shear-azimuth", rj::Dimension::angle);
+    file_input(vm, job);
   }
 
   const rj::SurfaceResult r =
       rj::run_surface_job(job, [](const std::string& w) { rj::cli::info(tool, "warning: " + w); });
-  const rj::SurfaceMetrics& m = r.metrics;
-  std::ostringstream s;
-  s.precision(4);
-  s << m.triangles << " triangles, " << m.extent_m.x() * 1e3 << " x " << m.extent_m.y() * 1e3
-    << " mm; Z2 " << m.profiles.z2_x << " (x) " << m.profiles.z2_y << " (y), JRC " << m.jrc_x.jrc
-    << " (x) " << m.jrc_y.jrc << " (y), Rq " << m.profiles.rq_m * 1e3 << " mm at "
-    << m.sampling_interval_m * 1e3 << " mm sampling";
-  if (!m.directional.empty())
-    s << "; theta*max/(C+1) along +x "
-      << m.directional.front().theta_max_over_c_plus_1 * 57.29577951308232 << " deg";
-  rj::cli::info(tool, s.str());
+  rj::cli::info(tool, measured(r.metrics));
   if (!job.output.empty()) rj::cli::info(tool, "wrote " + job.output.string());
   if (!job.report.empty()) rj::cli::info(tool, "wrote " + job.report.string());
   return 0;

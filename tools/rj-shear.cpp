@@ -9,46 +9,85 @@
 #include "run/interrupt.hpp"
 #include "run/shear_run.hpp"
 
+namespace {
+
+namespace po = rj::cli::po;
+
+po::options_description options() {
+  po::options_description opts("rj-shear options");
+  opts.add_options()("specimen", po::value<std::string>(),
+                     "jointed box specimen (rj-specimen --shape box --joint ...)")(
+      "normal-stress", po::value<std::string>(),
+      "initial normal stress sigma_n0 (stress), or a comma-separated list for a series, e.g. "
+      "1MPa,5MPa,10MPa")("normal-stiffness", po::value<std::string>()->default_value("0"),
+                         "CNS stiffness K (Pa/m, e.g. 1e12 or 1GPa/mm): sigma_n = sigma_n0 + "
+                         "K dn; 0 holds the normal stress constant (CNL)")(
+      "shear-displacement", po::value<std::string>()->default_value("5mm"),
+      "shear displacement of the upper half (length)")(
+      "velocity", po::value<std::string>(),
+      "velocity of the upper half (m/s, or e.g. 0.5m/s); default: 5e-5 x the smallest radius "
+      "per time step (quasi-static: halving it changes the peak by less than 2%)")(
+      "start-up", po::value<std::string>(),
+      "shear displacement over which the upper half speeds up smoothly to the velocity "
+      "(length); default: half the mean particle radius")(
+      "gap", po::value<std::string>(),
+      "gap between the box halves beyond the joint's height range (length); default: 2.5 x the "
+      "largest particle radius, so that no grain of one block reaches the rims of the other "
+      "half's walls")("rows", po::value<int>()->default_value(400),
+                      "rows of curve.csv over the shear")(
+      "frames", po::value<int>()->default_value(0),
+      "ParaView frames over the shear (frames/*.vtp and frames.pvd), besides the first")(
+      "energy",
+      "keep the energy budget (slower: every contact adds its energies): summary.json's "
+      "\"energy\" gives the "
+      "walls' work since the test began and where it went, stored, dissipated by friction, "
+      "by bonds breaking and by damping (J)")(
+      "checkpoint-every", po::value<long>()->default_value(0),
+      "time steps between checkpoints that --resume continues from (0: none)")(
+      "stop-after", po::value<long>()->default_value(0),
+      "stop after this many time steps, leaving a checkpoint (e.g. a batch time limit); 0: "
+      "run to the end")("resume", po::value<std::string>(),
+                        "continue the run or series in this directory from its checkpoint")(
+      "threads", po::value<int>()->default_value(0),
+      "OpenMP threads (0: default)")("output,o", po::value<std::string>(),
+                                     "run directory (created)")("quiet,q", "no progress on stderr");
+  return opts;
+}
+
+// The run's options, checked.
+rj::ShearRunOptions run_options(const po::variables_map& vm) {
+  if (!vm.count("specimen")) throw std::invalid_argument("no specimen file given");
+  if (!vm.count("normal-stress")) throw std::invalid_argument("--normal-stress is required");
+  if (!vm.count("output")) throw std::invalid_argument("-o RUN_DIR is required");
+  rj::ShearRunOptions o;
+  o.specimen = vm["specimen"].as<std::string>();
+  o.normal_stresses =
+      rj::parse_quantity_list(vm["normal-stress"].as<std::string>(), rj::Dimension::stress);
+  o.test.normal_stiffness = rj::cli::quantity(vm, "normal-stiffness", rj::Dimension::stiffness);
+  o.test.shear_displacement = rj::cli::quantity(vm, "shear-displacement", rj::Dimension::length);
+  if (vm.count("velocity"))
+    o.test.velocity = rj::cli::quantity(vm, "velocity", rj::Dimension::velocity);
+  if (vm.count("start-up"))
+    o.test.ramp_displacement = rj::cli::quantity(vm, "start-up", rj::Dimension::length);
+  if (vm.count("gap")) o.test.gap = rj::cli::quantity(vm, "gap", rj::Dimension::length);
+  o.test.rows = vm["rows"].as<int>();
+  o.frames = vm["frames"].as<int>();
+  o.checkpoint_every = vm["checkpoint-every"].as<long>();
+  o.energy = vm.count("energy") > 0;
+  if (vm.count("velocity") && !(o.test.velocity > 0.0))
+    throw std::invalid_argument("--velocity must be positive");
+  if (vm.count("start-up") && !(o.test.ramp_displacement > 0.0))
+    throw std::invalid_argument("--start-up must be positive");
+  if (vm.count("gap") && !(o.test.gap > 0.0)) throw std::invalid_argument("--gap must be positive");
+  if (o.test.rows < 2) throw std::invalid_argument("--rows must be at least 2");
+  return o;
+}
+
+} // namespace
+
 int main(int argc, char** argv) {
   return rj::cli::run("rj-shear", [&] {
-    namespace po = rj::cli::po;
-    po::options_description opts("rj-shear options");
-    opts.add_options()("specimen", po::value<std::string>(),
-                       "jointed box specimen (rj-specimen --shape box --joint ...)")(
-        "normal-stress", po::value<std::string>(),
-        "initial normal stress sigma_n0 (stress), or a comma-separated list for a series, e.g. "
-        "1MPa,5MPa,10MPa")("normal-stiffness", po::value<std::string>()->default_value("0"),
-                           "CNS stiffness K (Pa/m, e.g. 1e12 or 1GPa/mm): sigma_n = sigma_n0 + "
-                           "K dn; 0 holds the normal stress constant (CNL)")(
-        "shear-displacement", po::value<std::string>()->default_value("5mm"),
-        "shear displacement of the upper half (length)")(
-        "velocity", po::value<std::string>(),
-        "velocity of the upper half (m/s, or e.g. 0.5m/s); default: 5e-5 x the smallest radius "
-        "per time step (quasi-static: halving it changes the peak by less than 2%)")(
-        "start-up", po::value<std::string>(),
-        "shear displacement over which the upper half speeds up smoothly to the velocity "
-        "(length); default: half the mean particle radius")(
-        "gap", po::value<std::string>(),
-        "gap between the box halves beyond the joint's height range (length); default: 2.5 x the "
-        "largest particle radius, so that no grain of one block reaches the rims of the other "
-        "half's walls")("rows", po::value<int>()->default_value(400),
-                        "rows of curve.csv over the shear")(
-        "frames", po::value<int>()->default_value(0),
-        "ParaView frames over the shear (frames/*.vtp and frames.pvd), besides the first")(
-        "energy",
-        "keep the energy budget (slower: every contact adds its energies): summary.json's "
-        "\"energy\" gives the "
-        "walls' work since the test began and where it went, stored, dissipated by friction, "
-        "by bonds breaking and by damping (J)")(
-        "checkpoint-every", po::value<long>()->default_value(0),
-        "time steps between checkpoints that --resume continues from (0: none)")(
-        "stop-after", po::value<long>()->default_value(0),
-        "stop after this many time steps, leaving a checkpoint (e.g. a batch time limit); 0: "
-        "run to the end")("resume", po::value<std::string>(),
-                          "continue the run or series in this directory from its checkpoint")(
-        "threads", po::value<int>()->default_value(0), "OpenMP threads (0: default)")(
-        "output,o", po::value<std::string>(), "run directory (created)")("quiet,q",
-                                                                         "no progress on stderr");
+    po::options_description opts = options();
     po::positional_options_description pos;
     pos.add("specimen", 1);
     po::variables_map vm;
@@ -81,32 +120,7 @@ int main(int argc, char** argv) {
       if (outcome.finished_before)
         rj::cli::info("rj-shear", dir + " had finished already: nothing to resume");
     } else {
-      if (!vm.count("specimen")) throw std::invalid_argument("no specimen file given");
-      if (!vm.count("normal-stress")) throw std::invalid_argument("--normal-stress is required");
-      if (!vm.count("output")) throw std::invalid_argument("-o RUN_DIR is required");
-      rj::ShearRunOptions o;
-      o.specimen = vm["specimen"].as<std::string>();
-      o.normal_stresses =
-          rj::parse_quantity_list(vm["normal-stress"].as<std::string>(), rj::Dimension::stress);
-      o.test.normal_stiffness = rj::cli::quantity(vm, "normal-stiffness", rj::Dimension::stiffness);
-      o.test.shear_displacement =
-          rj::cli::quantity(vm, "shear-displacement", rj::Dimension::length);
-      if (vm.count("velocity"))
-        o.test.velocity = rj::cli::quantity(vm, "velocity", rj::Dimension::velocity);
-      if (vm.count("start-up"))
-        o.test.ramp_displacement = rj::cli::quantity(vm, "start-up", rj::Dimension::length);
-      if (vm.count("gap")) o.test.gap = rj::cli::quantity(vm, "gap", rj::Dimension::length);
-      o.test.rows = vm["rows"].as<int>();
-      o.frames = vm["frames"].as<int>();
-      o.checkpoint_every = vm["checkpoint-every"].as<long>();
-      o.energy = vm.count("energy") > 0;
-      if (vm.count("velocity") && !(o.test.velocity > 0.0))
-        throw std::invalid_argument("--velocity must be positive");
-      if (vm.count("start-up") && !(o.test.ramp_displacement > 0.0))
-        throw std::invalid_argument("--start-up must be positive");
-      if (vm.count("gap") && !(o.test.gap > 0.0))
-        throw std::invalid_argument("--gap must be positive");
-      if (o.test.rows < 2) throw std::invalid_argument("--rows must be at least 2");
+      const rj::ShearRunOptions o = run_options(vm);
       dir = vm["output"].as<std::string>();
       outcome = rj::run_shear(o, dir, log, stop_after);
     }

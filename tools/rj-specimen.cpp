@@ -5,18 +5,19 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <omp.h>
+#include <optional>
 #include <sstream>
 
 #include "common/cli.hpp"
 #include "common/json_number.hpp"
 #include "io/atomic_file.hpp"
 #include "io/material_file.hpp"
-#include "state/model_state.hpp"
 #include "procedure/insert_joint.hpp"
 #include "procedure/pack.hpp"
 #include "procedure/specimen.hpp"
 #include "procedure/specimen_file.hpp"
 #include "run/interrupt.hpp"
+#include "state/model_state.hpp"
 #include "surface/import.hpp"
 
 namespace {
@@ -37,36 +38,129 @@ rj::Vec3 shape_size(rj::SpecimenShape shape, const std::vector<double>& v) {
   return rj::Vec3::Zero();
 }
 
+namespace po = rj::cli::po;
+
+po::options_description options() {
+  po::options_description opts("rj-specimen options");
+  opts.add_options()("shape", po::value<std::string>()->required(),
+                     "box, cylinder (axis z) or disc (axis y)")(
+      "size", po::value<std::string>()->required(),
+      "box: X,Y,Z; cylinder: DIAMETER,HEIGHT; disc: DIAMETER,THICKNESS (lengths, e.g. "
+      "20mm,40mm)")("rmin", po::value<std::string>()->required(),
+                    "smallest particle radius (length)")(
+      "ratio", po::value<double>()->default_value(1.66, "1.66"), "largest / smallest radius")(
+      "material", po::value<std::string>()->required(),
+      "material file (INI)")("seed", po::value<unsigned long>()->default_value(1), "random seed")(
+      "porosity", po::value<double>(), "target porosity (default: the material file's)")(
+      "isotropic-stress", po::value<std::string>(),
+      "locked-in isotropic stress before bonding (default: the material file's)")(
+      "threads", po::value<int>()->default_value(0), "OpenMP threads (0: default)")(
+      "output,o", po::value<std::string>()->required(), "specimen state file (.vtp)")(
+      "summary", po::value<std::string>(), "JSON summary of the genesis")(
+      "joint", po::value<std::string>(),
+      "joint surface (rj-import output, or any surface rj-import reads) to insert: its "
+      "footprint is centred on the specimen's and must cover it")(
+      "joint-offset", po::value<std::string>()->default_value("0"),
+      "height of the joint's mean plane above the specimen's mid-height (length)")(
+      "joint-bonded",
+      "bonds across the joint become bonded smooth joints (strengths from the "
+      "material's [smooth_joint]); default: unbonded")("quiet,q", "no progress on stderr");
+  return opts;
+}
+
+// The genesis settings of rj-calibrate's specimens of this material, with the options'
+// changes.
+rj::SpecimenSpec genesis_spec(const po::variables_map& vm, const rj::MaterialFile& mat) {
+  const rj::SpecimenShape shape = rj::parse_shape(vm["shape"].as<std::string>());
+  rj::SpecimenSpec spec =
+      rj::specimen_spec_for(mat, shape,
+                            shape_size(shape, rj::parse_quantity_list(vm["size"].as<std::string>(),
+                                                                      rj::Dimension::length)),
+                            rj::cli::quantity(vm, "rmin", rj::Dimension::length),
+                            vm["ratio"].as<double>(), vm["seed"].as<unsigned long>());
+  if (vm.count("porosity")) spec.porosity = vm["porosity"].as<double>();
+  if (vm.count("isotropic-stress"))
+    spec.isotropic_stress = rj::cli::quantity(vm, "isotropic-stress", rj::Dimension::stress);
+  if (!(spec.ratio >= 1.0)) throw std::invalid_argument("--ratio must be at least 1");
+  if (!rj::porosity_in_bounds(spec.porosity))
+    throw std::invalid_argument(rj::porosity_bounds_message("--porosity", spec.porosity));
+  if (!(spec.isotropic_stress > 0.0))
+    throw std::invalid_argument("--isotropic-stress must be positive");
+  return spec;
+}
+
+// The joint to insert, when --joint names one.
+struct JointRequest {
+  std::string path;
+  rj::TriangleMesh surface;
+  rj::JointInsertion insertion;
+};
+
+// The surface is read before the genesis: a bad file fails at once, not after it.
+std::optional<JointRequest> joint_request(const po::variables_map& vm,
+                                          const rj::SpecimenSpec& spec) {
+  if (!vm.count("joint")) {
+    if (vm.count("joint-bonded") || !vm["joint-offset"].defaulted())
+      throw std::invalid_argument("--joint-offset and --joint-bonded need --joint");
+    return std::nullopt;
+  }
+  JointRequest j;
+  j.path = vm["joint"].as<std::string>();
+  j.surface = rj::load_surface(j.path);
+  j.insertion.offset = rj::cli::quantity(vm, "joint-offset", rj::Dimension::length);
+  j.insertion.bonded = vm.count("joint-bonded") > 0;
+  if (spec.shape != rj::SpecimenShape::box)
+    throw std::invalid_argument("--joint needs --shape box (the shear box holds a box)");
+  return j;
+}
+
+// The keys in the order they have always had; numbers at their former printf precision.
+std::string summary_json(const rj::SpecimenSpec& spec, const rj::SpecimenReport& r,
+                         const std::optional<JointRequest>& joint, const rj::JointReport& jr) {
+  using rj::cli::printed;
+  constexpr auto fixed = std::chars_format::fixed;
+  nlohmann::ordered_json j;
+  j["shape"] = rj::shape_name(spec.shape);
+  j["size_m"] = {printed(spec.size.x(), 9), printed(spec.size.y(), 9), printed(spec.size.z(), 9)};
+  j["rmin_m"] = printed(spec.rmin, 9);
+  j["ratio"] = printed(spec.ratio, 6);
+  j["seed"] = spec.seed;
+  j["particles"] = r.particles;
+  j["porosity"] = printed(r.porosity, 6, fixed);
+  j["bulk_porosity"] = printed(r.bulk_porosity, 6, fixed);
+  j["target_porosity"] = printed(spec.porosity, 6, fixed);
+  j["coordination"] = printed(r.coordination, 4, fixed);
+  j["contact_coordination"] = printed(r.contact_coordination, 4, fixed);
+  j["bonds"] = r.bonds;
+  j["floaters_removed"] = r.floaters_removed;
+  j["locked_in_stress_pa"] = printed(r.locked_in_stress_pa, 6);
+  j["target_isotropic_stress_pa"] = printed(spec.isotropic_stress, 6);
+  j["max_bond_gap_m"] = printed(r.max_bond_gap, 6);
+  j["bond_gap_tolerance_m"] = printed(spec.bond_gap * spec.rmin, 6);
+  j["steps"] = r.steps;
+  j["genesis_s"] = printed(r.genesis_s, 3, fixed);
+  if (joint) {
+    j["joint"] = joint->path;
+    j["joint_offset_m"] = printed(joint->insertion.offset, 9);
+    j["joint_bonded"] = joint->insertion.bonded;
+    j["smooth_joints"] = jr.smooth_joints;
+    j["bonded_smooth_joints"] = jr.bonded_joints;
+    j["bonds_replaced"] = jr.bonds_replaced;
+    j["joint_area_m2"] = printed(jr.joint_area_m2, 9);
+    j["particles_above"] = jr.particles_above;
+    j["particles_below"] = jr.particles_below;
+  }
+  // A path that is not UTF-8 (Linux allows any bytes) gets U+FFFD for its bad bytes rather
+  // than failing after the whole genesis: the summary stays valid JSON.
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
   return rj::cli::run("rj-specimen", [&] {
     rj::install_interrupt_handlers("rj-specimen", rj::OnInterrupt::exit_now);
-    namespace po = rj::cli::po;
-    po::options_description opts("rj-specimen options");
-    opts.add_options()("shape", po::value<std::string>()->required(),
-                       "box, cylinder (axis z) or disc (axis y)")(
-        "size", po::value<std::string>()->required(),
-        "box: X,Y,Z; cylinder: DIAMETER,HEIGHT; disc: DIAMETER,THICKNESS (lengths, e.g. "
-        "20mm,40mm)")("rmin", po::value<std::string>()->required(),
-                      "smallest particle radius (length)")(
-        "ratio", po::value<double>()->default_value(1.66, "1.66"), "largest / smallest radius")(
-        "material", po::value<std::string>()->required(),
-        "material file (INI)")("seed", po::value<unsigned long>()->default_value(1), "random seed")(
-        "porosity", po::value<double>(), "target porosity (default: the material file's)")(
-        "isotropic-stress", po::value<std::string>(),
-        "locked-in isotropic stress before bonding (default: the material file's)")(
-        "threads", po::value<int>()->default_value(0), "OpenMP threads (0: default)")(
-        "output,o", po::value<std::string>()->required(), "specimen state file (.vtp)")(
-        "summary", po::value<std::string>(), "JSON summary of the genesis")(
-        "joint", po::value<std::string>(),
-        "joint surface (rj-import output, or any surface rj-import reads) to insert: its "
-        "footprint is centred on the specimen's and must cover it")(
-        "joint-offset", po::value<std::string>()->default_value("0"),
-        "height of the joint's mean plane above the specimen's mid-height (length)")(
-        "joint-bonded",
-        "bonds across the joint become bonded smooth joints (strengths from the "
-        "material's [smooth_joint]); default: unbonded")("quiet,q", "no progress on stderr");
+    po::options_description opts = options();
     po::variables_map vm;
     if (!rj::cli::parse(
             argc, argv, "rj-specimen",
@@ -78,22 +172,7 @@ int main(int argc, char** argv) {
     rj::cli::require_output_dir(vm, "output");
     rj::cli::require_output_dir(vm, "summary");
     const rj::MaterialFile mat = rj::read_material_file(vm["material"].as<std::string>());
-    const rj::SpecimenShape shape = rj::parse_shape(vm["shape"].as<std::string>());
-    // The same genesis settings as rj-calibrate's specimens of this material.
-    rj::SpecimenSpec spec = rj::specimen_spec_for(
-        mat, shape,
-        shape_size(shape,
-                   rj::parse_quantity_list(vm["size"].as<std::string>(), rj::Dimension::length)),
-        rj::cli::quantity(vm, "rmin", rj::Dimension::length), vm["ratio"].as<double>(),
-        vm["seed"].as<unsigned long>());
-    if (vm.count("porosity")) spec.porosity = vm["porosity"].as<double>();
-    if (vm.count("isotropic-stress"))
-      spec.isotropic_stress = rj::cli::quantity(vm, "isotropic-stress", rj::Dimension::stress);
-    if (!(spec.ratio >= 1.0)) throw std::invalid_argument("--ratio must be at least 1");
-    if (!rj::porosity_in_bounds(spec.porosity))
-      throw std::invalid_argument(rj::porosity_bounds_message("--porosity", spec.porosity));
-    if (!(spec.isotropic_stress > 0.0))
-      throw std::invalid_argument("--isotropic-stress must be positive");
+    const rj::SpecimenSpec spec = genesis_spec(vm, mat);
     const int threads = vm["threads"].as<int>();
     if (threads < 0) throw std::invalid_argument("--threads must not be negative");
     if (threads > 0) omp_set_num_threads(threads);
@@ -101,26 +180,15 @@ int main(int argc, char** argv) {
     // A warning even with --quiet: the material will not behave as its calibration says.
     if (const std::string w = rj::resolution_warning(mat, spec.rmin, spec.ratio); !w.empty())
       rj::cli::info("rj-specimen", w);
-    // The surface is read first: a bad file fails before the genesis, not after.
-    rj::TriangleMesh surface;
-    rj::JointInsertion insertion;
-    const bool with_joint = vm.count("joint") > 0;
-    if (with_joint) {
-      surface = rj::load_surface(vm["joint"].as<std::string>());
-      insertion.offset = rj::cli::quantity(vm, "joint-offset", rj::Dimension::length);
-      insertion.bonded = vm.count("joint-bonded") > 0;
-      if (spec.shape != rj::SpecimenShape::box)
-        throw std::invalid_argument("--joint needs --shape box (the shear box holds a box)");
-    } else if (vm.count("joint-bonded") || !vm["joint-offset"].defaulted()) {
-      throw std::invalid_argument("--joint-offset and --joint-bonded need --joint");
-    }
+    const std::optional<JointRequest> joint = joint_request(vm, spec);
+
     rj::SpecimenReport r;
     rj::Model m = rj::make_specimen(mat.material, spec, &r, [&](const std::string& s) {
       if (!quiet) rj::cli::info("rj-specimen", s);
     });
     rj::JointReport jr;
-    if (with_joint) {
-      jr = rj::insert_joint(m, surface, insertion);
+    if (joint) {
+      jr = rj::insert_joint(m, joint->surface, joint->insertion);
       if (!quiet) {
         std::ostringstream msg;
         msg << "joint inserted: " << jr.smooth_joints << " smooth joints (" << jr.bonded_joints
@@ -129,43 +197,7 @@ int main(int argc, char** argv) {
         rj::cli::info("rj-specimen", msg.str());
       }
     }
-    // The keys in the order they have always had; numbers at their former printf precision.
-    using rj::cli::printed;
-    constexpr auto fixed = std::chars_format::fixed;
-    nlohmann::ordered_json j;
-    j["shape"] = rj::shape_name(spec.shape);
-    j["size_m"] = {printed(spec.size.x(), 9), printed(spec.size.y(), 9), printed(spec.size.z(), 9)};
-    j["rmin_m"] = printed(spec.rmin, 9);
-    j["ratio"] = printed(spec.ratio, 6);
-    j["seed"] = spec.seed;
-    j["particles"] = r.particles;
-    j["porosity"] = printed(r.porosity, 6, fixed);
-    j["bulk_porosity"] = printed(r.bulk_porosity, 6, fixed);
-    j["target_porosity"] = printed(spec.porosity, 6, fixed);
-    j["coordination"] = printed(r.coordination, 4, fixed);
-    j["contact_coordination"] = printed(r.contact_coordination, 4, fixed);
-    j["bonds"] = r.bonds;
-    j["floaters_removed"] = r.floaters_removed;
-    j["locked_in_stress_pa"] = printed(r.locked_in_stress_pa, 6);
-    j["target_isotropic_stress_pa"] = printed(spec.isotropic_stress, 6);
-    j["max_bond_gap_m"] = printed(r.max_bond_gap, 6);
-    j["bond_gap_tolerance_m"] = printed(spec.bond_gap * spec.rmin, 6);
-    j["steps"] = r.steps;
-    j["genesis_s"] = printed(r.genesis_s, 3, fixed);
-    if (with_joint) {
-      j["joint"] = vm["joint"].as<std::string>();
-      j["joint_offset_m"] = printed(insertion.offset, 9);
-      j["joint_bonded"] = insertion.bonded;
-      j["smooth_joints"] = jr.smooth_joints;
-      j["bonded_smooth_joints"] = jr.bonded_joints;
-      j["bonds_replaced"] = jr.bonds_replaced;
-      j["joint_area_m2"] = printed(jr.joint_area_m2, 9);
-      j["particles_above"] = jr.particles_above;
-      j["particles_below"] = jr.particles_below;
-    }
-    // A path that is not UTF-8 (Linux allows any bytes) gets U+FFFD for its bad bytes rather
-    // than failing after the whole genesis: the summary stays valid JSON.
-    const std::string json = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+    const std::string json = summary_json(spec, r, joint, jr);
     rj::save_specimen(vm["output"].as<std::string>(), m, spec);
     if (vm.count("summary"))
       rj::write_file_atomic(vm["summary"].as<std::string>(), json);
