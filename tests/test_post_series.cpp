@@ -218,7 +218,7 @@ TEST_F(PostSeries, NotesForImplausibleFits) {
   EXPECT_TRUE(has(a, "Patton: i < 0"));
   EXPECT_TRUE(has(a, "outside the criterion's 0-20"));
   EXPECT_LT(a.barton->jrc, 0);
-  EXPECT_TRUE(has(a, "no --surface report"));
+  EXPECT_TRUE(has(a, "no surface roughness report"));
   write_series(dir / "u", specs_for({1e6, 5e6, 10e6}, [](double sn) { return sn * sn / 10e6; }));
   EXPECT_TRUE(has(analyse(read_inputs({dir / "u"}), {}), "negative cohesion"));
 }

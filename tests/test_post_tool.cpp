@@ -181,7 +181,7 @@ TEST_F(PostTool, WithoutJcsBartonIsSkippedWithANote) {
   const ToolRun r = run_post(
       (dir / "a").string() + " " + (dir / "b").string() + " -o " + (dir / "out").string(), dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("note: Barton fit skipped: no --jcs"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("note: Barton fit skipped: no JCS"), std::string::npos) << r.err;
   const nlohmann::json j = nlohmann::json::parse(slurp(dir / "out" / "summary.json"));
   EXPECT_TRUE(j["fits"]["barton"].is_null());
   EXPECT_TRUE(j["fits"]["patton"]["asperity_angle_deg"].is_null());
@@ -190,7 +190,7 @@ TEST_F(PostTool, WithoutJcsBartonIsSkippedWithANote) {
   EXPECT_NEAR(std::tan(j["fits"]["mohr_coulomb"]["friction_angle_deg"].get<double>() * kDeg),
               (3e6 - 0.8e6) / 3e6, 1e-12);
   const std::string html = slurp(dir / "out" / "report.html");
-  EXPECT_NE(html.find("skipped: needs --jcs"), std::string::npos);
+  EXPECT_NE(html.find("skipped: needs JCS"), std::string::npos);
   EXPECT_EQ(html_images(html).size(), 4u); // no final states: no damage maps
 }
 

@@ -1,4 +1,5 @@
 // rj-import end to end: the report, the warnings, and one clear error per bad input.
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -252,6 +253,32 @@ TEST_F(ImportTool, CommandLineMistakesExitWithTwo) {
     EXPECT_NE(r.err.find("rj-import: error: "), std::string::npos) << args << ": " << r.err;
     EXPECT_FALSE(fs::exists(dir / "a.vtp"));
     EXPECT_FALSE(fs::exists(dir / "a.xyz"));
+  }
+}
+
+// The library says what is wrong with a parameter; the tool says which option set it.
+TEST_F(ImportTool, ParameterErrorsNameTheOptionThatSetThem) {
+  rj::write_mesh(sawtooth_mm(0), dir / "scan.stl");
+  const std::pair<const char*, const char*> cases[] = {
+      {"scan.stl --units mm --crop 100mm,100mm -o a.vtp", "rj-import: error: --crop: the crop "},
+      {"scan.stl --units mm --sampling 1m -o a.vtp", "rj-import: error: --sampling: "},
+      {"scan.stl --scale -1 -o a.vtp", "rj-import: error: --scale: the scale"},
+      {"--synthetic bumpy --size 10mm,10mm --resolution 1mm -o a.vtp",
+       "rj-import: error: --synthetic: unknown synthetic surface 'bumpy'"},
+      {"--synthetic planar --size 10mm,10mm --resolution 6mm -o a.vtp",
+       "rj-import: error: --resolution: synthetic surface: the resolution must be at most half"},
+      {"--synthetic sawtooth --size 10mm,10mm --resolution 1mm --angle 95deg --wavelength 4mm "
+       "-o a.vtp",
+       "rj-import: error: --angle: "},
+      {"--synthetic fractal --size 10mm,10mm --resolution 1mm --hurst 1.5 --rms 0.1mm -o a.vtp",
+       "rj-import: error: --hurst: synthetic surface: the Hurst exponent"},
+  };
+  for (const auto& [args, message] : cases) {
+    const ToolRun r = run(args);
+    EXPECT_EQ(r.code, 1) << args;
+    EXPECT_EQ(r.err.rfind(message, 0), 0u) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "a.vtp"));
   }
 }
 

@@ -193,5 +193,18 @@ int body(int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
-  return rj::cli::run(tool, [&] { return body(argc, argv); });
+  const rj::cli::OptionNames options = {{"kind", "--synthetic"},
+                                        {"length", "--size"},
+                                        {"width", "--size"},
+                                        {"resolution", "--resolution"},
+                                        {"angle", "--angle"},
+                                        {"wavelength", "--wavelength"},
+                                        {"amplitude", "--amplitude"},
+                                        {"hurst", "--hurst"},
+                                        {"rms", "--rms"},
+                                        {"crop", "--crop"},
+                                        {"sampling", "--sampling"},
+                                        {"scale", "--scale"}};
+  return rj::cli::run(
+      tool, [&] { return body(argc, argv); }, options);
 }

@@ -85,63 +85,87 @@ rj::ShearRunOptions run_options(const po::variables_map& vm) {
 
 } // namespace
 
-int main(int argc, char** argv) {
-  return rj::cli::run("rj-shear", [&] {
-    po::options_description opts = options();
-    po::positional_options_description pos;
-    pos.add("specimen", 1);
-    po::variables_map vm;
-    if (!rj::cli::parse(argc, argv, "rj-shear",
-                        "rj-shear SPECIMEN.vtp --normal-stress 5MPa[,10MPa...] "
-                        "[--normal-stiffness K] [--shear-displacement 5mm] [--velocity V] "
-                        "[--frames N] [--checkpoint-every N] -o RUN_DIR\n"
-                        "       rj-shear --resume RUN_DIR",
-                        opts, &pos, vm))
-      return 0;
-    const int threads = vm["threads"].as<int>();
-    if (threads < 0) throw std::invalid_argument("--threads must not be negative");
-    if (threads > 0) omp_set_num_threads(threads);
-    const long stop_after = vm["stop-after"].as<long>();
-    if (stop_after < 0) throw std::invalid_argument("--stop-after must not be negative");
-    const bool quiet = vm.count("quiet") > 0;
-    const rj::ShearLog log = [&](const std::string& s) {
-      if (!quiet) rj::cli::info("rj-shear", s);
-    };
+// The options that set the parameters of rj::run_shear and rj::start_direct_shear.
+const rj::cli::OptionNames option_names = {{"specimen", "SPECIMEN"},
+                                           {"normal_stresses", "--normal-stress"},
+                                           {"normal_stress", "--normal-stress"},
+                                           {"normal_stiffness", "--normal-stiffness"},
+                                           {"shear_displacement", "--shear-displacement"},
+                                           {"velocity", "--velocity"},
+                                           {"ramp_displacement", "--start-up"},
+                                           {"gap", "--gap"},
+                                           {"rows", "--rows"},
+                                           {"frames", "--frames"},
+                                           {"checkpoint_every", "--checkpoint-every"},
+                                           {"run_directory", "-o"}};
 
-    rj::install_interrupt_handlers("rj-shear", rj::OnInterrupt::checkpoint);
-    rj::ShearOutcome outcome;
-    std::string dir;
-    if (vm.count("resume")) {
-      if (vm.count("specimen") || vm.count("normal-stress") || vm.count("output"))
-        throw std::invalid_argument("--resume takes only the run directory (its options are kept "
-                                    "in run.json)");
-      dir = vm["resume"].as<std::string>();
-      outcome = rj::resume_shear(dir, log, stop_after);
-      if (outcome.finished_before)
-        rj::cli::info("rj-shear", dir + " had finished already: nothing to resume");
-    } else {
-      const rj::ShearRunOptions o = run_options(vm);
-      dir = vm["output"].as<std::string>();
-      outcome = rj::run_shear(o, dir, log, stop_after);
-    }
-    if (outcome.interrupted_by != 0) {
-      const std::string where =
-          outcome.stopped_at_step > 0
-              ? "at step " + std::to_string(outcome.stopped_at_step) + ", checkpoint written"
-              : "between the runs of the series";
-      std::fprintf(stderr, "rj-shear: stopped by %s %s; continue with: rj-shear --resume %s\n",
-                   rj::signal_name(outcome.interrupted_by), where.c_str(), dir.c_str());
-      return 128 + outcome.interrupted_by;
-    }
-    if (!outcome.finished) return 75; // stopped with a checkpoint: resumable
-    std::printf("%-14s %-16s %-16s %-16s %-12s %-8s %-8s\n", "sigma_n_MPa", "peak_tau_MPa",
-                "peak_ds_mm", "residual_MPa", "dilation_deg", "cracks", "on_joint");
-    for (const rj::ShearSummary& s : outcome.summaries)
-      std::printf("%-14.4g %-16.4g %-16.4g %-16.4g %-12.2f %-8ld %-8ld\n", s.normal_stress / 1e6,
-                  s.peak_shear_stress / 1e6, s.peak_shear_displacement * 1e3,
-                  s.residual_shear_stress / 1e6, s.peak_dilation_angle,
-                  static_cast<long>(s.cracks_tension + s.cracks_shear),
-                  static_cast<long>(s.cracks_on_joint));
-    return 0;
-  });
+int main(int argc, char** argv) {
+  return rj::cli::run(
+      "rj-shear",
+      [&] {
+        po::options_description opts = options();
+        po::positional_options_description pos;
+        pos.add("specimen", 1);
+        po::variables_map vm;
+        if (!rj::cli::parse(argc, argv, "rj-shear",
+                            "rj-shear SPECIMEN.vtp --normal-stress 5MPa[,10MPa...] "
+                            "[--normal-stiffness K] [--shear-displacement 5mm] [--velocity V] "
+                            "[--frames N] [--checkpoint-every N] -o RUN_DIR\n"
+                            "       rj-shear --resume RUN_DIR",
+                            opts, &pos, vm))
+          return 0;
+        const int threads = vm["threads"].as<int>();
+        if (threads < 0) throw std::invalid_argument("--threads must not be negative");
+        if (threads > 0) omp_set_num_threads(threads);
+        const long stop_after = vm["stop-after"].as<long>();
+        if (stop_after < 0) throw std::invalid_argument("--stop-after must not be negative");
+        const bool quiet = vm.count("quiet") > 0;
+        const rj::ShearLog log = [&](const std::string& s) {
+          if (!quiet) rj::cli::info("rj-shear", s);
+        };
+
+        rj::install_interrupt_handlers("rj-shear", rj::OnInterrupt::checkpoint);
+        rj::ShearOutcome outcome;
+        std::string dir;
+        if (vm.count("resume")) {
+          if (vm.count("specimen") || vm.count("normal-stress") || vm.count("output"))
+            throw std::invalid_argument(
+                "--resume takes only the run directory (its options are kept "
+                "in run.json)");
+          dir = vm["resume"].as<std::string>();
+          outcome = rj::resume_shear(dir, log, stop_after);
+          if (outcome.finished_before)
+            rj::cli::info("rj-shear", dir + " had finished already: nothing to resume");
+        } else {
+          const rj::ShearRunOptions o = run_options(vm);
+          dir = vm["output"].as<std::string>();
+          outcome = rj::run_shear(o, dir, log, stop_after);
+        }
+        if (outcome.interrupted_by != 0) {
+          const std::string where =
+              outcome.stopped_at_step > 0
+                  ? "at step " + std::to_string(outcome.stopped_at_step) + ", checkpoint written"
+                  : "between the runs of the series";
+          std::fprintf(stderr, "rj-shear: stopped by %s %s; continue with: rj-shear --resume %s\n",
+                       rj::signal_name(outcome.interrupted_by), where.c_str(), dir.c_str());
+          return 128 + outcome.interrupted_by;
+        }
+        if (!outcome.finished) { // stopped by --stop-after with a checkpoint: resumable
+          std::fprintf(stderr,
+                       "rj-shear: stopped at step %ld after --stop-after; continue with: "
+                       "rj-shear --resume %s\n",
+                       static_cast<long>(outcome.stopped_at_step), dir.c_str());
+          return 75;
+        }
+        std::printf("%-14s %-16s %-16s %-16s %-12s %-8s %-8s\n", "sigma_n_MPa", "peak_tau_MPa",
+                    "peak_ds_mm", "residual_MPa", "dilation_deg", "cracks", "on_joint");
+        for (const rj::ShearSummary& s : outcome.summaries)
+          std::printf("%-14.4g %-16.4g %-16.4g %-16.4g %-12.2f %-8ld %-8ld\n",
+                      s.normal_stress / 1e6, s.peak_shear_stress / 1e6,
+                      s.peak_shear_displacement * 1e3, s.residual_shear_stress / 1e6,
+                      s.peak_dilation_angle, static_cast<long>(s.cracks_tension + s.cracks_shear),
+                      static_cast<long>(s.cracks_on_joint));
+        return 0;
+      },
+      option_names);
 }

@@ -92,7 +92,7 @@ SurfaceRoughness read_surface_report(const fs::path& file) {
     const auto it = j.find(key);
     if (!j.is_object() || it == j.end())
       throw std::runtime_error(file.string() + ": missing key '" + key +
-                               "' (is this an rj-import --report file?)");
+                               "' (is it a surface roughness report from rj-import?)");
     if (!it->is_number() || !std::isfinite(it->get<double>()))
       throw std::runtime_error(file.string() + ": '" + key + "' is not a finite number");
     return it->get<double>();
@@ -123,7 +123,8 @@ Analysis analyse(std::vector<Run> runs, const PostOptions& options) {
   a.mohr_coulomb = fit_mohr_coulomb(a.points);
   a.patton = fit_patton(a.points, options.basic_friction);
   if (!options.basic_friction)
-    a.notes.push_back("Patton: no --basic-friction, so i is not separated from phi_b + i");
+    a.notes.push_back(
+        "Patton: no basic friction angle given, so i is not separated from phi_b + i");
 
   if (a.mohr_coulomb.cohesion_pa < 0)
     a.notes.push_back("Mohr-Coulomb: negative cohesion " + exact(a.mohr_coulomb.cohesion_pa) +
@@ -138,8 +139,8 @@ Analysis analyse(std::vector<Run> runs, const PostOptions& options) {
   } else
     a.notes.push_back(std::string("Barton fit skipped: no ") +
                       (!options.jcs_pa && !options.basic_friction
-                           ? "--jcs and no --basic-friction"
-                           : (!options.jcs_pa ? "--jcs" : "--basic-friction")));
+                           ? "JCS and no basic friction angle"
+                           : (!options.jcs_pa ? "JCS" : "basic friction angle")));
 
   if (!options.surface_report.empty()) {
     a.surface = read_surface_report(options.surface_report);
@@ -157,13 +158,14 @@ Analysis analyse(std::vector<Run> runs, const PostOptions& options) {
       p.rms_pa = rms(p.residuals_pa);
       a.barton_z2 = p;
     } else {
-      a.notes.push_back("Barton's strength from Z2 skipped: it needs --jcs and --basic-friction");
+      a.notes.push_back(
+          "Barton's strength from Z2 skipped: it needs the JCS and the basic friction angle");
     }
     if (a.surface->z2 > 0 && (a.surface->jrc_unclamped < 0 || a.surface->jrc_unclamped > 20))
       a.notes.push_back("JRC from Z2 = " + exact(a.surface->jrc_unclamped) +
                         " lies outside Barton's 0-20: clamped to " + exact(a.surface->jrc));
   } else {
-    a.notes.push_back("no --surface report: JRC from Z2 not computed");
+    a.notes.push_back("no surface roughness report: JRC from Z2 not computed");
   }
   return a;
 }
@@ -295,7 +297,8 @@ std::string fits_csv(const Analysis& a) {
     out << "barton,,," << exact(a.barton->basic_friction / kDeg) << ",," << exact(a.barton->jrc)
         << ',' << exact(a.barton->jcs_pa) << ',' << exact(a.barton->rms_pa) << ',' << n << ",\n";
   else
-    out << "barton,,,,,,,,0," << csv_field("skipped: needs --jcs and --basic-friction") << '\n';
+    out << "barton,,,,,,,,0," << csv_field("skipped: needs JCS and the basic friction angle")
+        << '\n';
   if (a.barton_z2)
     out << "barton_z2,,," << exact(a.barton->basic_friction / kDeg) << ",,"
         << exact(a.barton_z2->jrc) << ',' << exact(a.barton->jcs_pa) << ','
@@ -363,8 +366,8 @@ std::string report_html(const Analysis& a, const std::vector<Figure>& figures) {
       << "&deg;)</td><td>" << value_span("barton.rms_mpa", a.barton->rms_pa / mpa, 4) << "</td><td>"
       << a.points.size() << "</td></tr>\n";
   else
-    h << "<tr data-model=\"barton\"><td>Barton</td><td colspan=\"3\">skipped: needs --jcs and "
-         "--basic-friction</td></tr>\n";
+    h << "<tr data-model=\"barton\"><td>Barton</td><td colspan=\"3\">skipped: needs JCS and "
+         "the basic friction angle</td></tr>\n";
   if (a.barton_z2)
     h << "<tr data-model=\"barton_z2\"><td>Barton with JRC from Z2 (predicted, not fitted)</td>"
          "<td>JRC = "

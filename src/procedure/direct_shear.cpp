@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "joint/joint_surface.hpp"
+#include "model/parameter_error.hpp"
 #include "solve/balance.hpp"
 #include "solve/cycle.hpp"
 #include "solve/neighbors.hpp"
@@ -57,8 +58,8 @@ double target_normal_stress(const DirectShear& spec, const ShearProgress& s, dou
   return spec.normal_stress + spec.normal_stiffness * dn;
 }
 
-void check(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument(what);
+void check(bool ok, const char* parameter, const std::string& what) {
+  if (!ok) throw ParameterError(parameter, what);
 }
 
 } // namespace
@@ -82,37 +83,41 @@ int64_t shear_steps_left(const Model& m, const DirectShear& spec, const ShearPro
 }
 
 ShearProgress start_direct_shear(Model& m, const DirectShear& spec) {
-  check(std::isfinite(spec.normal_stress) && spec.normal_stress > 0.0,
+  check(std::isfinite(spec.normal_stress) && spec.normal_stress > 0.0, "normal_stress",
         "the normal stress must be positive");
-  check(std::isfinite(spec.normal_stiffness) && spec.normal_stiffness >= 0.0,
+  check(std::isfinite(spec.normal_stiffness) && spec.normal_stiffness >= 0.0, "normal_stiffness",
         "the normal stiffness must not be negative");
   check(std::isfinite(spec.shear_displacement) && spec.shear_displacement > 0.0,
-        "the shear displacement must be positive");
-  check(std::isfinite(spec.velocity) && spec.velocity >= 0.0, "the velocity must not be negative");
-  check(std::isfinite(spec.gap) && spec.gap >= 0.0, "the box gap must not be negative");
-  check(spec.rows >= 2, "the curve needs at least 2 rows");
+        "shear_displacement", "the shear displacement must be positive");
+  check(std::isfinite(spec.velocity) && spec.velocity >= 0.0, "velocity",
+        "the velocity must not be negative");
+  check(std::isfinite(spec.gap) && spec.gap >= 0.0, "gap", "the box gap must not be negative");
+  check(spec.rows >= 2, "rows", "the curve needs at least 2 rows");
   check(std::isfinite(spec.ramp_displacement) && spec.ramp_displacement >= 0.0 &&
             spec.ramp_displacement < spec.shear_displacement,
+        "ramp_displacement",
         "the start-up displacement must be between 0 and the shear displacement");
-  check(m.particles.size() > 0, "the specimen has no particles");
-  check(m.joint != nullptr, "the specimen has no joint (make it with rj-specimen --joint)");
-  check(m.walls.empty(), "the specimen has walls already (is it a test in progress? use --resume)");
+  check(m.particles.size() > 0, "specimen", "the specimen has no particles");
+  check(m.joint != nullptr, "specimen",
+        "the specimen has no joint (insert one when the specimen is made)");
+  check(m.walls.empty(), "specimen",
+        "the specimen has walls already (is it a test in progress? resume that instead)");
 
   const Particles& p = m.particles;
   const Box box = particle_box(p);
   const Vec3 size = box.hi - box.lo;
-  check(spec.shear_displacement < 0.5 * size.x(),
+  check(spec.shear_displacement < 0.5 * size.x(), "shear_displacement",
         "the shear displacement must be less than half the box's length");
   const Bounds sb = m.joint->mesh.bounds();
   // The walls have rims (Wall::touch): a gap of 2.5 largest radii keeps the grains of one
   // block, whose spheres reach up to a radius beyond the joint's height range, from the rims
   // of the other half's walls.
-  const double gap =
-      spec.gap > 0.0 ? spec.gap : 2.5 * *std::max_element(p.r.begin(), p.r.end());
+  const double gap = spec.gap > 0.0 ? spec.gap : 2.5 * *std::max_element(p.r.begin(), p.r.end());
   // The halves stop short of the joint's height range by half the gap each.
   const double lower_top = sb.min.z() - 0.5 * gap, upper_bottom = sb.max.z() + 0.5 * gap;
   check(lower_top > box.lo.z() + 2.0 * mean_radius(p) &&
             upper_bottom < box.hi.z() - 2.0 * mean_radius(p),
+        "specimen",
         "the joint's height range and the box gap leave no room for the box halves: make the "
         "specimen taller");
 

@@ -9,11 +9,12 @@
 
 #include "io/atomic_directory.hpp"
 #include "io/atomic_file.hpp"
-#include "state/model_state.hpp"
-#include "state/paraview_export.hpp"
 #include "io/vtk_xml.hpp"
 #include "joint/joint_surface.hpp"
+#include "model/parameter_error.hpp"
 #include "run/interrupt.hpp"
+#include "state/model_state.hpp"
+#include "state/paraview_export.hpp"
 
 namespace rj {
 
@@ -467,7 +468,7 @@ bool run_member(const fs::path& dir, const ShearRunOptions& o, Budget& budget, c
     checkpoint();
     budget.stopped_at_step = m.step;
     if (log && interrupt_signal() == 0)
-      log(tag + "stopped at step " + std::to_string(m.step) + "; continue with --resume");
+      log(tag + "stopped at step " + std::to_string(m.step) + ", checkpoint written");
     return false;
   }
   out = summarize_shear(s.rows, spec);
@@ -538,27 +539,30 @@ std::string normal_stress_dir_name(double sigma_n) {
 
 ShearOutcome run_shear(const ShearRunOptions& options, const fs::path& dir, const ShearLog& log,
                        int64_t stop_after_steps) {
-  if (options.normal_stresses.empty()) throw std::invalid_argument("no normal stress given");
+  if (options.normal_stresses.empty())
+    throw ParameterError("normal_stresses", "no normal stress given");
   for (double sn : options.normal_stresses)
     if (!(sn > 0.0) || !std::isfinite(sn))
-      throw std::invalid_argument("every normal stress must be positive");
+      throw ParameterError("normal_stresses", "every normal stress must be positive");
   for (size_t a = 0; a < options.normal_stresses.size(); ++a)
     for (size_t b = 0; b < a; ++b)
       if (normal_stress_dir_name(options.normal_stresses[a]) ==
           normal_stress_dir_name(options.normal_stresses[b]))
-        throw std::invalid_argument("the normal stress " +
-                                    normal_stress_dir_name(options.normal_stresses[a]) +
-                                    " is given twice");
-  if (options.frames < 0) throw std::invalid_argument("--frames must not be negative");
+        throw ParameterError("normal_stresses",
+                             "the normal stress " +
+                                 normal_stress_dir_name(options.normal_stresses[a]) +
+                                 " is given twice");
+  if (options.frames < 0)
+    throw ParameterError("frames", "the number of frames must not be negative");
   if (options.frames > options.test.rows - 1)
-    throw std::invalid_argument("more frames than curve rows: raise --rows");
+    throw ParameterError("rows", "fewer curve rows than frames: raise the rows");
   if (options.checkpoint_every < 0)
-    throw std::invalid_argument("--checkpoint-every must not be negative");
+    throw ParameterError("checkpoint_every", "the steps between checkpoints must not be negative");
   if (!fs::exists(options.specimen))
     throw std::runtime_error(options.specimen.string() + ": no such file");
   if (fs::exists(dir / "run.json"))
-    throw std::runtime_error(dir.string() + " holds a run already: continue it with --resume, or "
-                                            "choose another directory");
+    throw ParameterError("run_directory", dir.string() + " holds a run already: resume it, or "
+                                                         "choose another directory");
   // Check the specimen and the parameters before anything is written.
   {
     Model m = load_model(options.specimen);

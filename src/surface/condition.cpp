@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "model/parameter_error.hpp"
 #include "surface/topology.hpp"
 
 namespace rj {
@@ -115,15 +116,15 @@ Polygon clip(const Polygon& in, int axis, double sign, double limit) {
 
 void crop_to_rectangle(TriangleMesh& mesh, double length, double width) {
   if (!(length > 0) || !(width > 0))
-    throw std::invalid_argument("--crop: length and width must be positive");
+    throw ParameterError("crop", "the crop's length and width must be positive");
   const Eigen::Vector3d ext = mesh.bounds().extent();
   const double slack = 1e-9 * std::max(ext.x(), ext.y());
   if (length > ext.x() + slack || width > ext.y() + slack) {
     std::ostringstream msg;
-    msg << "--crop " << length * 1e3 << " mm x " << width * 1e3
+    msg << "the crop " << length * 1e3 << " mm x " << width * 1e3
         << " mm exceeds the conditioned surface's extent " << ext.x() * 1e3 << " mm x "
         << ext.y() * 1e3 << " mm";
-    throw std::invalid_argument(msg.str());
+    throw ParameterError("crop", msg.str());
   }
   TriangleMesh out;
   for (const auto& t : mesh.triangles) {
@@ -145,7 +146,7 @@ void crop_to_rectangle(TriangleMesh& mesh, double length, double width) {
   }
   weld_identical_vertices(out);
   repair_mesh(out); // drops the slivers left where a triangle only touched the rectangle
-  if (out.triangles.empty()) throw std::invalid_argument("--crop leaves no surface");
+  if (out.triangles.empty()) throw ParameterError("crop", "the crop leaves no surface");
   mesh = std::move(out);
 }
 

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "model/parameter_error.hpp"
+
 namespace rj {
 
 size_t HeightField::valid_nodes() const {
@@ -15,7 +17,7 @@ size_t HeightField::valid_nodes() const {
 
 HeightField resample_height_field(const SurfaceLocator& surface, double spacing) {
   if (!(spacing > 0) || !std::isfinite(spacing))
-    throw std::invalid_argument("--sampling must be a positive length");
+    throw ParameterError("sampling", "the profile sampling interval must be a positive length");
   const Bounds b = surface.mesh().bounds();
   const Eigen::Vector3d ext = b.extent();
   HeightField hf;
@@ -27,17 +29,17 @@ HeightField resample_height_field(const SurfaceLocator& surface, double spacing)
   hf.ny = static_cast<size_t>(std::floor(ext.y() / spacing * slack)) + 1;
   if (hf.nx < 2 || hf.ny < 2) {
     std::ostringstream msg;
-    msg << "--sampling " << spacing * 1e3 << " mm is coarser than the surface (" << ext.x() * 1e3
-        << " mm x " << ext.y() * 1e3 << " mm)";
-    throw std::invalid_argument(msg.str());
+    msg << "a sampling interval of " << spacing * 1e3 << " mm is coarser than the surface ("
+        << ext.x() * 1e3 << " mm x " << ext.y() * 1e3 << " mm)";
+    throw ParameterError("sampling", msg.str());
   }
   constexpr double max_nodes = 2e8; // 1.6 GB of heights
   if (static_cast<double>(hf.nx) * static_cast<double>(hf.ny) > max_nodes) {
     std::ostringstream msg;
-    msg << "--sampling " << spacing * 1e3 << " mm over " << ext.x() * 1e3 << " mm x "
+    msg << "a sampling interval of " << spacing * 1e3 << " mm over " << ext.x() * 1e3 << " mm x "
         << ext.y() * 1e3 << " mm needs " << static_cast<double>(hf.nx) * static_cast<double>(hf.ny)
-        << " nodes (at most 2e8): coarsen --sampling or check the units";
-    throw std::invalid_argument(msg.str());
+        << " nodes (at most 2e8): coarsen it, or check the surface's length unit";
+    throw ParameterError("sampling", msg.str());
   }
   hf.x0 = b.min.x() + 0.5 * (ext.x() - spacing * static_cast<double>(hf.nx - 1));
   hf.y0 = b.min.y() + 0.5 * (ext.y() - spacing * static_cast<double>(hf.ny - 1));

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "io/atomic_file.hpp"
+#include "model/parameter_error.hpp"
 #include "surface/export.hpp"
 #include "surface/height_field.hpp"
 #include "surface/import.hpp"
@@ -66,10 +67,10 @@ SurfaceResult run_surface_job(const SurfaceJob& job, const Warn& warn) {
       r.scale = *job.scale;
     } else {
       r.scale = 1e-3;
-      warn("no --units or --scale given: assuming the file is in millimetres");
+      warn("the file's length unit is not given: assuming the file is in millimetres");
     }
     if (!(r.scale > 0) || !std::isfinite(r.scale))
-      throw std::invalid_argument("--scale must be a positive number");
+      throw ParameterError("scale", "the scale (metres per file unit) must be a positive number");
     for (auto& p : r.mesh.vertices) p *= r.scale;
   }
   r.defects = repair_mesh(r.mesh);
@@ -111,7 +112,8 @@ SurfaceResult run_surface_job(const SurfaceJob& job, const Warn& warn) {
   const double plan = std::max(ext.x(), ext.y());
   if (plan < 5e-3 || plan > 10.0)
     warn("the surface spans " + millimetres(ext.x()) + " x " + millimetres(ext.y()) +
-         ", implausible for a joint specimen (expected 5 mm to 10 m): check --units/--scale");
+         ", implausible for a joint specimen (expected 5 mm to 10 m): check the file's length "
+         "unit");
 
   r.metrics = measure_surface(r.mesh, job.sampling, job.azimuth_step);
   for (const auto& [axis, jrc] :

@@ -10,6 +10,8 @@
 #include <unsupported/Eigen/FFT>
 #include <vector>
 
+#include "model/parameter_error.hpp"
+
 namespace rj {
 namespace {
 
@@ -24,9 +26,15 @@ size_t intervals(double span, double resolution) {
   return std::max<size_t>(1, static_cast<size_t>(std::llround(span / resolution)));
 }
 
-void check_positive(double v, const char* what) {
+void check_positive(double v, const char* parameter, const char* what) {
   if (!(v > 0) || !std::isfinite(v))
-    throw std::invalid_argument(std::string("synthetic surface: ") + what + " must be positive");
+    throw ParameterError(parameter,
+                         std::string("synthetic surface: ") + what + " must be positive");
+}
+
+[[noreturn]] void too_fine() {
+  throw ParameterError("resolution",
+                       "synthetic surface: the resolution is too fine (over 20 million nodes)");
 }
 
 // Uniform stations over [-L/2, L/2] with the given kink positions inserted (a node within a
@@ -101,8 +109,7 @@ TriangleMesh extrude(std::vector<Station> profile, const SyntheticSpec& s) {
   const double mean = integral / s.length;
   for (auto& st : profile) st.z -= mean;
   const size_t ny = intervals(s.width, s.resolution) + 1;
-  if (profile.size() * ny > max_nodes)
-    throw std::invalid_argument("synthetic surface: --resolution too fine (over 20 million nodes)");
+  if (profile.size() * ny > max_nodes) too_fine();
   const double dy = s.width / static_cast<double>(ny - 1);
   TriangleMesh mesh;
   mesh.vertices.reserve(profile.size() * ny);
@@ -133,12 +140,11 @@ struct Gaussian {
 
 TriangleMesh fractal(const SyntheticSpec& s) {
   if (!(s.hurst > 0 && s.hurst <= 1))
-    throw std::invalid_argument("synthetic surface: --hurst must lie in (0, 1]");
-  check_positive(s.rms, "--rms");
+    throw ParameterError("hurst", "synthetic surface: the Hurst exponent must lie in (0, 1]");
+  check_positive(s.rms, "rms", "the rms height");
   const size_t nx = intervals(s.length, s.resolution) + 1,
                ny = intervals(s.width, s.resolution) + 1;
-  if (nx * ny > max_nodes)
-    throw std::invalid_argument("synthetic surface: --resolution too fine (over 20 million nodes)");
+  if (nx * ny > max_nodes) too_fine();
   const double dx = s.length / static_cast<double>(nx - 1),
                dy = s.width / static_cast<double>(ny - 1);
   // Random complex amplitudes with |q|^−(1+H); the real part of the inverse transform is a
@@ -198,16 +204,17 @@ SyntheticKind synthetic_kind_from_name(const std::string& name) {
   if (name == "sawtooth") return SyntheticKind::sawtooth;
   if (name == "sinusoid") return SyntheticKind::sinusoid;
   if (name == "fractal") return SyntheticKind::fractal;
-  throw std::invalid_argument("--synthetic: unknown kind '" + name +
-                              "' (expected planar, sawtooth, sinusoid or fractal)");
+  throw ParameterError("kind", "unknown synthetic surface '" + name +
+                                   "' (expected planar, sawtooth, sinusoid or fractal)");
 }
 
 TriangleMesh make_synthetic_surface(const SyntheticSpec& s) {
-  check_positive(s.length, "the length (--size)");
-  check_positive(s.width, "the width (--size)");
-  check_positive(s.resolution, "--resolution");
+  check_positive(s.length, "length", "the length");
+  check_positive(s.width, "width", "the width");
+  check_positive(s.resolution, "resolution", "the resolution");
   if (s.resolution > std::min(s.length, s.width) / 2)
-    throw std::invalid_argument("synthetic surface: --resolution must be at most half the size");
+    throw ParameterError("resolution",
+                         "synthetic surface: the resolution must be at most half the size");
   switch (s.kind) {
   case SyntheticKind::planar:
     return extrude(sinusoid_profile({.length = s.length,
@@ -217,17 +224,18 @@ TriangleMesh make_synthetic_surface(const SyntheticSpec& s) {
                                      .amplitude = 0}),
                    s);
   case SyntheticKind::sawtooth:
-    check_positive(s.wavelength, "--wavelength");
+    check_positive(s.wavelength, "wavelength", "the wavelength");
     if (!(s.angle >= 0 && s.angle < pi / 2))
-      throw std::invalid_argument("synthetic surface: --angle must lie in [0, 90) degrees");
+      throw ParameterError("angle", "synthetic surface: the asperity angle must lie in [0, 90) "
+                                    "degrees");
     if (s.wavelength / (s.asymmetric ? 1 : 2) < s.resolution * (1 - 1e-9) && s.angle > 0)
-      throw std::invalid_argument("synthetic surface: --wavelength shorter than the flank "
-                                  "resolution; refine --resolution");
+      throw ParameterError("resolution", "synthetic surface: a flank is shorter than the "
+                                         "resolution: refine it, or lengthen the wavelength");
     return extrude(sawtooth_profile(s), s);
   case SyntheticKind::sinusoid:
-    check_positive(s.wavelength, "--wavelength");
+    check_positive(s.wavelength, "wavelength", "the wavelength");
     if (!(s.amplitude >= 0) || !std::isfinite(s.amplitude))
-      throw std::invalid_argument("synthetic surface: --amplitude must be >= 0");
+      throw ParameterError("amplitude", "synthetic surface: the amplitude must not be negative");
     return extrude(sinusoid_profile(s), s);
   case SyntheticKind::fractal:
     return fractal(s);

@@ -6,15 +6,21 @@
 #include <iostream>
 
 #include "io/option_error.hpp"
+#include "model/parameter_error.hpp"
 
 namespace rj::cli {
 
-int run(const char* tool, const std::function<int()>& body) {
+int run(const char* tool, const std::function<int()>& body, const OptionNames& options) {
   try {
     return body();
   } catch (const po::error& e) {
     std::cerr << tool << ": error: " << option_error_message(e) << " (see " << tool << " --help)\n";
     return 2;
+  } catch (const ParameterError& e) {
+    const auto option = options.find(e.parameter());
+    std::cerr << tool << ": error: " << (option != options.end() ? option->second + ": " : "")
+              << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << tool << ": error: " << e.what() << "\n";
     return 1;
@@ -25,7 +31,8 @@ bool parse(int argc, char** argv, const char* tool, const char* synopsis,
            po::options_description& options, po::positional_options_description* positional,
            po::variables_map& vm) {
   po::options_description generic("General options");
-  generic.add_options()("help,h", "print this help and exit")("version", "print the version and exit")(
+  generic.add_options()("help,h", "print this help and exit")("version",
+                                                              "print the version and exit")(
       "config", po::value<std::string>(),
       "read further options from an INI-style file (key = value, same names as the long options)");
   po::options_description all;
@@ -69,6 +76,8 @@ void require_output_dir(const po::variables_map& vm, const char* option) {
                                 " does not exist");
 }
 
-void info(const char* tool, const std::string& message) { std::cerr << tool << ": " << message << "\n"; }
+void info(const char* tool, const std::string& message) {
+  std::cerr << tool << ": " << message << "\n";
+}
 
 } // namespace rj::cli

@@ -3,6 +3,7 @@
 // --help/--version handling, unit-aware option values.
 #include <boost/program_options.hpp>
 #include <functional>
+#include <map>
 #include <string>
 
 #include "model/units.hpp"
@@ -11,9 +12,14 @@ namespace rj::cli {
 
 namespace po = boost::program_options;
 
+// The option of a tool that sets each library parameter, by ParameterError::parameter(): the
+// library says what is wrong, the tool which of its options to change.
+using OptionNames = std::map<std::string, std::string>;
+
 // Runs a tool body; any exception becomes "<tool>: error: <what>" on stderr and exit code 1
-// (2 for command-line mistakes).
-int run(const char* tool, const std::function<int()>& body);
+// (2 for command-line mistakes). A ParameterError of a parameter in `options` reads
+// "<tool>: error: <option>: <what>".
+int run(const char* tool, const std::function<int()>& body, const OptionNames& options = {});
 
 // Parses argv (and, when --config FILE is given, an INI file) into vm. Handles --help
 // (prints usage, returns false) and --version. Throws po::error on bad options.
