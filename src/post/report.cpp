@@ -308,34 +308,12 @@ std::string fits_csv(const Analysis& a) {
   return out.str();
 }
 
-std::string report_html(const Analysis& a, const std::vector<Figure>& figures) {
-  std::ostringstream h;
-  auto figure = [&](const Figure& f) {
-    h << "<figure data-kind=\"" << escape(f.kind) << "\"><img src=\"" << escape(f.file)
-      << "\" alt=\"" << escape(f.caption) << "\"><figcaption>" << escape(f.caption)
-      << "</figcaption></figure>\n";
-  };
-  auto figures_of = [&](const std::string& kind) {
-    for (const Figure& f : figures)
-      if (f.kind == kind) figure(f);
-  };
-  const double mpa = 1e6;
-  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-       "<title>rockjoint direct shear report</title>\n<style>\n"
-       "body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}\n"
-       "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:3px 8px;"
-       "text-align:right}th{background:#eee}td:first-child{text-align:left}\n"
-       "img{max-width:100%;border:1px solid #ddd}figure{margin:1em 0}\n"
-       ".damage{display:flex;flex-wrap:wrap;gap:1em}.damage figure{width:48%}\n"
-       "</style>\n</head>\n<body>\n<h1>Direct shear report</h1>\n";
-  h << "<p>" << a.runs.size() << " runs, normal stress "
-    << fixed(a.runs.front().summary.normal_stress_pa / mpa, 3) << " to "
-    << fixed(a.runs.back().summary.normal_stress_pa / mpa, 3)
-    << " MPa. Envelope points are at the normal stress at the peak where the run records it."
-       "</p>\n";
+namespace {
 
-  h << "<h2>Strength envelope</h2>\n";
-  figures_of("envelope");
+constexpr double mpa = 1e6;
+
+// The fitted envelopes: one row per model, with its parameters and RMS residual.
+void html_fits_table(std::ostream& h, const Analysis& a) {
   h << "<table id=\"fits\">\n<tr><th>model</th><th>parameters</th><th>RMS residual (MPa)</th>"
        "<th>points</th></tr>\n";
   const MohrCoulombFit& mc = a.mohr_coulomb;
@@ -375,18 +353,12 @@ std::string report_html(const Analysis& a, const std::vector<Figure>& figures) {
       << value_span("barton_z2.rms_mpa", a.barton_z2->rms_pa / mpa, 4) << "</td><td>"
       << a.points.size() << "</td></tr>\n";
   h << "</table>\n";
-  if (a.surface)
-    h << "<p id=\"surface\">Surface (" << escape(a.surface->file.string()) << "): Z2 along the "
-      << "shear = " << value_span("surface.z2", a.surface->z2, 4) << " at "
-      << value_span("surface.sampling_interval_mm", a.surface->sampling_interval_m * 1e3, 3)
-      << " mm sampling; JRC = 32.2 + 32.47 log<sub>10</sub> Z2 (Tse &amp; Cruden 1979) = "
-      << value_span("surface.jrc_from_z2", a.surface->jrc, 2) << ".</p>\n";
-  if (!a.notes.empty()) {
-    h << "<ul id=\"notes\">\n";
-    for (const std::string& n : a.notes) h << "<li>" << escape(n) << "</li>\n";
-    h << "</ul>\n";
-  }
+}
 
+// One row per run: its stresses, the models' strengths at its normal stress, its cracks.
+void html_runs_table(std::ostream& h, const Analysis& a) {
+  const MohrCoulombFit& mc = a.mohr_coulomb;
+  const PattonFit& pt = a.patton;
   h << "<h2>Runs</h2>\n<table id=\"runs\">\n<tr><th>run</th><th>&sigma;<sub>n</sub> (MPa)</th>"
        "<th>&sigma;<sub>n</sub> at peak (MPa)</th><th>&tau;<sub>peak</sub> "
        "(MPa)</th><th>&delta;<sub>s</sub> at peak (mm)</th>"
@@ -416,6 +388,51 @@ std::string report_html(const Analysis& a, const std::vector<Figure>& figures) {
       << value_span(k + "cracks_off_joint", double(s.cracks.off_joint), 0) << "</td></tr>\n";
   }
   h << "</table>\n";
+}
+
+} // namespace
+
+std::string report_html(const Analysis& a, const std::vector<Figure>& figures) {
+  std::ostringstream h;
+  auto figure = [&](const Figure& f) {
+    h << "<figure data-kind=\"" << escape(f.kind) << "\"><img src=\"" << escape(f.file)
+      << "\" alt=\"" << escape(f.caption) << "\"><figcaption>" << escape(f.caption)
+      << "</figcaption></figure>\n";
+  };
+  auto figures_of = [&](const std::string& kind) {
+    for (const Figure& f : figures)
+      if (f.kind == kind) figure(f);
+  };
+  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+       "<title>rockjoint direct shear report</title>\n<style>\n"
+       "body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}\n"
+       "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:3px 8px;"
+       "text-align:right}th{background:#eee}td:first-child{text-align:left}\n"
+       "img{max-width:100%;border:1px solid #ddd}figure{margin:1em 0}\n"
+       ".damage{display:flex;flex-wrap:wrap;gap:1em}.damage figure{width:48%}\n"
+       "</style>\n</head>\n<body>\n<h1>Direct shear report</h1>\n";
+  h << "<p>" << a.runs.size() << " runs, normal stress "
+    << fixed(a.runs.front().summary.normal_stress_pa / mpa, 3) << " to "
+    << fixed(a.runs.back().summary.normal_stress_pa / mpa, 3)
+    << " MPa. Envelope points are at the normal stress at the peak where the run records it."
+       "</p>\n";
+
+  h << "<h2>Strength envelope</h2>\n";
+  figures_of("envelope");
+  html_fits_table(h, a);
+  if (a.surface)
+    h << "<p id=\"surface\">Surface (" << escape(a.surface->file.string()) << "): Z2 along the "
+      << "shear = " << value_span("surface.z2", a.surface->z2, 4) << " at "
+      << value_span("surface.sampling_interval_mm", a.surface->sampling_interval_m * 1e3, 3)
+      << " mm sampling; JRC = 32.2 + 32.47 log<sub>10</sub> Z2 (Tse &amp; Cruden 1979) = "
+      << value_span("surface.jrc_from_z2", a.surface->jrc, 2) << ".</p>\n";
+  if (!a.notes.empty()) {
+    h << "<ul id=\"notes\">\n";
+    for (const std::string& n : a.notes) h << "<li>" << escape(n) << "</li>\n";
+    h << "</ul>\n";
+  }
+
+  html_runs_table(h, a);
 
   h << "<h2>Shear, dilation and crack curves</h2>\n";
   figures_of("shear_curves");

@@ -157,6 +157,131 @@ TrialResult test_material(const MaterialFile& m, const CalibrationSpec& spec,
   return out;
 }
 
+namespace {
+
+// The micro-parameters a calibration tunes.
+struct TrialParameters {
+  double modulus;         // Ec = Eb (Pa)
+  double stiffness_ratio; // kappa
+  double tensile, shear;  // bond strength means (Pa)
+};
+
+CalibrationRow row_of(int iteration, const TrialParameters& x, const TrialResult& tr,
+                      const CalibrationTargets& t, const Progress& progress) {
+  CalibrationRow row;
+  row.iteration = iteration;
+  row.modulus = x.modulus, row.stiffness_ratio = x.stiffness_ratio, row.tensile_mean = x.tensile,
+  row.shear_mean = x.shear;
+  row.ucs = tr.ucs.mean, row.young = tr.young.mean, row.poisson = tr.poisson.mean;
+  row.ucs_sd = tr.ucs.sd, row.young_sd = tr.young.sd, row.poisson_sd = tr.poisson.sd;
+  row.seeds = tr.seeds;
+  if (t.tensile) {
+    // A disc crushed at the jaws without splitting is at least as strong as its peak says:
+    // the secant step on that lower bound still weakens the tensile bonds towards a split.
+    row.tensile = tr.tensile.mean, row.tensile_sd = tr.tensile.sd;
+    row.split = tr.split;
+    if (!tr.split && progress)
+      progress("a disc did not split through its centre (its rim was crushed): its peak is "
+               "a lower bound of the tensile strength");
+  }
+  row.worst_error = std::max({rel_error(row.ucs, t.ucs), rel_error(row.young, t.young),
+                              rel_error(row.poisson, t.poisson)});
+  if (t.tensile) row.worst_error = std::max(row.worst_error, rel_error(row.tensile, *t.tensile));
+  return row;
+}
+
+// Every trial packs its specimens anew, and a packing changes with its material at the grain
+// scale: each row's means scatter about the trend by their standard error, whatever the step.
+// The steps therefore use levels pooled over the rows near the current kappa (within 10%,
+// where the ratios below hardly depend on it), which average that scatter out as the
+// calibration settles.
+struct PooledLevels {
+  double young_ratio = 0.0;                  // mean E / Ec
+  double ucs_ratio = 0.0;                    // mean UCS / sqrt(sigma_c tau_c)
+  double log_kappa = 0.0, log_poisson = 0.0; // centroid in logs
+};
+
+PooledLevels pooled_levels(const std::vector<CalibrationRow>& rows, double kappa) {
+  std::vector<const CalibrationRow*> pool;
+  for (const CalibrationRow& r : rows)
+    if (std::abs(std::log(r.stiffness_ratio / kappa)) <= std::log(1.1)) pool.push_back(&r);
+  PooledLevels l;
+  for (const CalibrationRow* r : pool) {
+    l.young_ratio += r->young / r->modulus;
+    l.ucs_ratio += r->ucs / std::sqrt(r->tensile_mean * r->shear_mean);
+    l.log_kappa += std::log(r->stiffness_ratio);
+    l.log_poisson += std::log(r->poisson);
+  }
+  const double np = static_cast<double>(pool.size());
+  l.young_ratio /= np, l.ucs_ratio /= np, l.log_kappa /= np, l.log_poisson /= np;
+  return l;
+}
+
+// nu rises with kappa about as a power, nu ~ kappa^p: p from a least-squares line in logs over
+// every row (1 while kappa has not moved), the level from the pooled rows' centroid in logs.
+double next_stiffness_ratio(const std::vector<CalibrationRow>& rows, const PooledLevels& l,
+                            double kappa, double target_poisson) {
+  double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, n = 0.0;
+  for (const CalibrationRow& r : rows) {
+    if (!(r.poisson > 0.0)) continue;
+    const double x = std::log(r.stiffness_ratio), y = std::log(r.poisson);
+    sx += x, sy += y, sxx += x * x, sxy += x * y, n += 1.0;
+  }
+  double power = 1.0;
+  const double spread = n * sxx - sx * sx;
+  if (n >= 2.0 && spread > n * n * 1e-6) {
+    const double fit = (n * sxy - sx * sy) / spread;
+    if (fit > 0.05) power = std::min(fit, 2.0);
+  }
+  double next = std::exp(l.log_kappa + (std::log(target_poisson) - l.log_poisson) / power);
+  next = std::clamp(next, std::max(1.0, 0.5 * kappa), 2.0 * kappa);
+  if (next >= 20.0)
+    throw std::runtime_error("calibration: Poisson's ratio " + std::to_string(target_poisson) +
+                             " is out of reach (stiffness ratio would exceed 20)");
+  return next;
+}
+
+// The bond strengths' ratio rho = sigma_c / tau_c of the last row, and the sigma_t / UCS it
+// gave: the secant of the tensile step.
+struct StrengthSecant {
+  double rho = 0.0, mix = 0.0;
+};
+
+// The UCS follows the bond strengths' geometric mean: scaled by ucs_factor. With a tensile
+// target, their ratio rho sets sigma_t / UCS (scaling both strengths by k scales both
+// strengths of the rock by k, the bonds' forces not depending on them), by a secant in logs
+// on the last two rows (first: proportionally), at most 4x per step.
+void next_bond_strengths(TrialParameters& x, const CalibrationRow& row, double ucs_factor,
+                         const CalibrationTargets& t, StrengthSecant& last) {
+  if (!t.tensile) {
+    x.tensile *= ucs_factor;
+    x.shear *= ucs_factor;
+    return;
+  }
+  const double rho = x.tensile / x.shear;
+  const double mix = row.tensile / row.ucs, wanted = *t.tensile / t.ucs;
+  double next_rho = rho * wanted / mix;
+  if (last.rho > 0.0 && std::abs(std::log(rho / last.rho)) > 1e-6) {
+    const double slope = std::log(mix / last.mix) / std::log(rho / last.rho);
+    if (slope > 0.05) next_rho = rho * std::pow(wanted / mix, 1.0 / slope);
+  }
+  next_rho = std::clamp(next_rho, 0.25 * rho, 4.0 * rho);
+  last = {rho, mix};
+  if (next_rho > 20.0 || next_rho < 0.05) {
+    std::ostringstream msg;
+    msg << "calibration: the tensile target (UCS/" << t.ucs / *t.tensile
+        << ") is out of reach: the bonds' tensile/shear strength ratio would leave [0.05, 20] "
+           "(the simulated UCS/sigma_t is "
+        << row.ucs / row.tensile << " at a ratio of " << rho << ")";
+    throw std::runtime_error(msg.str());
+  }
+  const double mean = std::sqrt(x.tensile * x.shear) * ucs_factor;
+  x.tensile = mean * std::sqrt(next_rho);
+  x.shear = mean / std::sqrt(next_rho);
+}
+
+} // namespace
+
 CalibrationResult calibrate(const MaterialFile& start, const CalibrationSpec& spec,
                             const std::function<void(const CalibrationRow&)>& on_row,
                             const Progress& progress) {
@@ -172,34 +297,14 @@ CalibrationResult calibrate(const MaterialFile& start, const CalibrationSpec& sp
   if (!t.tensile) trial_spec.specimens.disc_size = Vec3::Zero();
 
   CalibrationResult out;
-  double modulus = start.material.contact.modulus;
-  double kappa = start.material.contact.stiffness_ratio;
-  double tensile = start.material.bond.tensile_mean;
-  double shear = start.material.bond.shear_mean;
-  double prev_rho = 0.0, prev_mix = 0.0; // bond strength ratio and sigma_t / UCS of the last row
+  TrialParameters x{start.material.contact.modulus, start.material.contact.stiffness_ratio,
+                    start.material.bond.tensile_mean, start.material.bond.shear_mean};
+  StrengthSecant last;
   double best_error = 1e300;
   for (int it = 1; it <= spec.max_iterations; ++it) {
-    const MaterialFile trial = with_parameters(start, modulus, kappa, tensile, shear);
-    const TrialResult tr = test_material(trial, trial_spec, progress);
-    CalibrationRow row;
-    row.iteration = it;
-    row.modulus = modulus, row.stiffness_ratio = kappa, row.tensile_mean = tensile,
-    row.shear_mean = shear;
-    row.ucs = tr.ucs.mean, row.young = tr.young.mean, row.poisson = tr.poisson.mean;
-    row.ucs_sd = tr.ucs.sd, row.young_sd = tr.young.sd, row.poisson_sd = tr.poisson.sd;
-    row.seeds = tr.seeds;
-    if (t.tensile) {
-      // A disc crushed at the jaws without splitting is at least as strong as its peak says:
-      // the secant step on that lower bound still weakens the tensile bonds towards a split.
-      row.tensile = tr.tensile.mean, row.tensile_sd = tr.tensile.sd;
-      row.split = tr.split;
-      if (!tr.split && progress)
-        progress("a disc did not split through its centre (its rim was crushed): its peak is "
-                 "a lower bound of the tensile strength");
-    }
-    row.worst_error = std::max({rel_error(row.ucs, t.ucs), rel_error(row.young, t.young),
-                                rel_error(row.poisson, t.poisson)});
-    if (t.tensile) row.worst_error = std::max(row.worst_error, rel_error(row.tensile, *t.tensile));
+    const MaterialFile trial =
+        with_parameters(start, x.modulus, x.stiffness_ratio, x.tensile, x.shear);
+    CalibrationRow row = row_of(it, x, test_material(trial, trial_spec, progress), t, progress);
     out.rows.push_back(row);
     if (on_row) on_row(row);
     // A row whose disc did not split has no tensile strength to match: never the best one
@@ -219,77 +324,12 @@ CalibrationResult calibrate(const MaterialFile& start, const CalibrationSpec& sp
       throw std::runtime_error(
           "calibration: the simulated test gave no positive modulus, strength "
           "or Poisson's ratio; the specimen is too small or the start too far off");
-    // Every trial packs its specimens anew, and a packing changes with its material at the
-    // grain scale: each row's means scatter about the trend by their standard error, whatever
-    // the step. The steps therefore use levels pooled over the rows near the current kappa
-    // (within 10%, where the ratios below hardly depend on it), which average that scatter
-    // out as the calibration settles:
-    // - E is nearly proportional to Ec = Eb: Ec <- E_target / mean(E / Ec);
-    // - the UCS to the bond strengths' geometric mean sb: sb <- UCS_target / mean(UCS / sb);
-    // - nu rises with kappa about as a power, nu ~ kappa^p: p from a least-squares line in
-    //   logs over every row (1 while kappa has not moved), the level from the pooled rows'
-    //   centroid in logs.
-    std::vector<const CalibrationRow*> pool;
-    for (const CalibrationRow& r : out.rows)
-      if (std::abs(std::log(r.stiffness_ratio / kappa)) <= std::log(1.1)) pool.push_back(&r);
-    double young_ratio = 0.0, ucs_ratio = 0.0, log_kappa = 0.0, log_poisson = 0.0;
-    for (const CalibrationRow* r : pool) {
-      young_ratio += r->young / r->modulus;
-      ucs_ratio += r->ucs / std::sqrt(r->tensile_mean * r->shear_mean);
-      log_kappa += std::log(r->stiffness_ratio);
-      log_poisson += std::log(r->poisson);
-    }
-    const double np = static_cast<double>(pool.size());
-    young_ratio /= np, ucs_ratio /= np, log_kappa /= np, log_poisson /= np;
-    modulus = t.young / young_ratio;
-    double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, n = 0.0;
-    for (const CalibrationRow& r : out.rows) {
-      if (!(r.poisson > 0.0)) continue;
-      const double x = std::log(r.stiffness_ratio), y = std::log(r.poisson);
-      sx += x, sy += y, sxx += x * x, sxy += x * y, n += 1.0;
-    }
-    double power = 1.0;
-    const double spread = n * sxx - sx * sx;
-    if (n >= 2.0 && spread > n * n * 1e-6) {
-      const double fit = (n * sxy - sx * sy) / spread;
-      if (fit > 0.05) power = std::min(fit, 2.0);
-    }
-    double next_kappa = std::exp(log_kappa + (std::log(t.poisson) - log_poisson) / power);
-    next_kappa = std::clamp(next_kappa, std::max(1.0, 0.5 * kappa), 2.0 * kappa);
-    if (next_kappa >= 20.0)
-      throw std::runtime_error("calibration: Poisson's ratio " + std::to_string(t.poisson) +
-                               " is out of reach (stiffness ratio would exceed 20)");
-    kappa = next_kappa;
-    const double ucs_factor = t.ucs / (ucs_ratio * std::sqrt(tensile * shear));
-    if (t.tensile) {
-      // Scaling both bond strengths by k scales both strengths by k (the bonds' forces do not
-      // depend on them): the geometric mean of the two follows the UCS. Their ratio
-      // rho = sigma_c / tau_c sets sigma_t / UCS, by a secant in logs on the last two rows
-      // (first: proportionally), at most 4x per step.
-      const double rho = tensile / shear;
-      const double mix = row.tensile / row.ucs, wanted = *t.tensile / t.ucs;
-      double next_rho = rho * wanted / mix;
-      if (prev_rho > 0.0 && std::abs(std::log(rho / prev_rho)) > 1e-6) {
-        const double slope = std::log(mix / prev_mix) / std::log(rho / prev_rho);
-        if (slope > 0.05) next_rho = rho * std::pow(wanted / mix, 1.0 / slope);
-      }
-      next_rho = std::clamp(next_rho, 0.25 * rho, 4.0 * rho);
-      prev_rho = rho, prev_mix = mix;
-      if (next_rho > 20.0 || next_rho < 0.05) {
-        std::ostringstream msg;
-        msg << "calibration: the tensile target (UCS/" << t.ucs / *t.tensile
-            << ") is out of reach: the bonds' tensile/shear strength ratio would leave [0.05, 20] "
-               "(the simulated UCS/sigma_t is "
-            << row.ucs / row.tensile << " at a ratio of " << rho << ")";
-        throw std::runtime_error(msg.str());
-      }
-      const double mean = std::sqrt(tensile * shear) * ucs_factor;
-      tensile = mean * std::sqrt(next_rho);
-      shear = mean / std::sqrt(next_rho);
-    } else {
-      tensile *= ucs_factor;
-      shear *= ucs_factor;
-    }
+    // E is nearly proportional to Ec = Eb, the UCS to the bond strengths' geometric mean.
+    const PooledLevels levels = pooled_levels(out.rows, x.stiffness_ratio);
+    x.modulus = t.young / levels.young_ratio;
+    x.stiffness_ratio = next_stiffness_ratio(out.rows, levels, x.stiffness_ratio, t.poisson);
+    const double ucs_factor = t.ucs / (levels.ucs_ratio * std::sqrt(x.tensile * x.shear));
+    next_bond_strengths(x, row, ucs_factor, t, last);
   }
   std::ostringstream msg;
   msg << "not converged in " << spec.max_iterations << " iterations; best worst-case error "

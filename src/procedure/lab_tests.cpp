@@ -208,17 +208,106 @@ UcsResult run_ucs(Model m, const CompressionTestSpec& spec, const Progress& prog
   return out;
 }
 
+namespace {
+
+void check_brazilian_spec(const CompressionTestSpec& spec) {
+  if (!(spec.seating_stress > 0.0))
+    throw std::invalid_argument("Brazilian test: the seating stress must be positive");
+  if (!(spec.jaw_zone_depth >= 0.0 && spec.jaw_zone_depth < 0.4))
+    throw std::invalid_argument(
+        "Brazilian test: the unbreakable depth under the jaws must lie in [0, 0.4) diameters");
+  if (!(spec.jaw_stiffness_factor > 0.0 && std::isfinite(spec.jaw_stiffness_factor)))
+    throw std::invalid_argument("Brazilian test: the jaws' stiffness factor must be positive");
+  if (!(spec.jaw_radius_ratio == 0.0 || spec.jaw_radius_ratio >= 1.0))
+    throw std::invalid_argument(
+        "Brazilian test: the jaws' radius must be at least the disc's (ratio >= 1), or 0 for flat "
+        "platens");
+}
+
+// Turns the flat platens into jaws on the disc's extremes along z, curved about its axis (y);
+// their edges reach 0.8 of the disc's radius sideways, so they never close on its flanks.
+void curve_the_platens(Model& m, const Vec3& centre, double span, double radius_ratio) {
+  const Particles& p = m.particles;
+  const double radius = radius_ratio * 0.5 * span;
+  const double half_angle = std::asin(0.8 / radius_ratio);
+  for (Wall& w : m.walls) {
+    const Vec3 apex(centre.x(), centre.y(), w.point.z());
+    Wall jaw = Wall::jaw(w.name, apex, w.normal, Vec3::UnitY(), radius, half_angle);
+    jaw.area = w.area, jaw.velocity = w.velocity;
+    // The rim is rough at the grain scale: a grain beside the lowest one may reach past the
+    // jaw's curve. Back the jaw off until it only touches.
+    double overlap = 0.0;
+    for (size_t k = 0; k < p.size(); ++k)
+      if (jaw.covers(p.x[k])) overlap = std::max(overlap, p.r[k] - jaw.distance(p.x[k]));
+    jaw.point -= overlap * jaw.normal;
+    w = jaw;
+  }
+  m.interactions = Interactions{};
+  rebuild_neighbors(m, true);
+}
+
+// Bonds within `depth` diameters of either jaw do not break: the load's concentration there
+// would crush the rim before the disc splits.
+void unbreakable_jaw_zones(Model& m, const Vec3& centre, double span, double depth) {
+  const Particles& p = m.particles;
+  const double reach = 0.5 * span - depth * span;
+  for (ParallelBond& b : m.bonds) {
+    const double z = 0.5 * (p.x[b.i].z() + p.x[b.j].z()) - centre.z();
+    if (std::abs(z) > reach)
+      b.tensile_strength = b.shear_strength = std::numeric_limits<double>::infinity();
+  }
+}
+
+// Seating, for flat platens: the rim of a bonded disc is rough at the grain scale, so platens
+// placed on its extremes touch one grain each. Each platen is servo-controlled to the seating
+// load (moving at most at the loading speed), which brings the disc onto both platens,
+// centred, before the strain control starts.
+void seat_the_disc(Model& m, const CompressionTestSpec& spec, double area, BrazilianResult& out,
+                   const Progress& progress) {
+  const double seat_force = 0.5 * std::numbers::pi * spec.seating_stress * area;
+  const double speed = m.walls[0].velocity.norm();
+  for (Wall& w : m.walls) {
+    w.velocity.setZero();
+    w.servo.active = true;
+    w.servo.target_stress = seat_force / area;
+    w.servo.relaxation = 0.05;
+    w.servo.max_speed = speed;
+  }
+  int64_t seated_for = 0;
+  for (out.seating_steps = 0; out.seating_steps < spec.max_seating_steps;
+       out.seating_steps += spec.record_every) {
+    cycle(m, spec.record_every);
+    const double f0 = -m.walls[0].force.dot(m.walls[0].normal);
+    const double f1 = -m.walls[1].force.dot(m.walls[1].normal);
+    const bool seated = std::abs(f0 - seat_force) < 0.2 * seat_force &&
+                        std::abs(f1 - seat_force) < 0.2 * seat_force;
+    seated_for = seated ? seated_for + spec.record_every : 0;
+    if (seated_for >= 10 * spec.record_every) break;
+  }
+  out.seating_force = platen_force(m);
+  for (Wall& w : m.walls) w.servo.active = false;
+  m.walls[0].velocity = Vec3(0, 0, speed);
+  m.walls[1].velocity = Vec3(0, 0, -speed);
+  m.cracks.clear(); // cracks count from the strain-controlled loading on
+  if (progress) {
+    std::ostringstream msg;
+    msg << "disc seated at " << out.seating_force << " N after " << out.seating_steps << " steps";
+    progress(msg.str());
+  }
+}
+
+} // namespace
+
 BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Progress& progress,
                               double nominal_diameter, double nominal_thickness) {
   Particles& p = m.particles;
   if (p.size() < 10)
     throw std::invalid_argument("Brazilian test: the disc has fewer than 10 particles");
-  if (!(spec.seating_stress > 0.0))
-    throw std::invalid_argument("Brazilian test: the seating stress must be positive");
   if (!(nominal_diameter >= 0.0 && nominal_thickness >= 0.0) ||
       (nominal_diameter > 0.0) != (nominal_thickness > 0.0))
     throw std::invalid_argument(
         "Brazilian test: give both nominal dimensions (positive) or neither");
+  check_brazilian_spec(spec);
   const Extent e = extent(p);
   BrazilianResult out;
   out.nominal = nominal_diameter > 0.0;
@@ -229,86 +318,16 @@ BrazilianResult run_brazilian(Model m, const CompressionTestSpec& spec, const Pr
   out.thickness = out.nominal ? nominal_thickness : e.hi.y() - e.lo.y();
   const double area = out.diameter * out.thickness;
   out.centre = 0.5 * (e.lo + e.hi);
-  if (!(spec.jaw_zone_depth >= 0.0 && spec.jaw_zone_depth < 0.4))
-    throw std::invalid_argument(
-        "Brazilian test: the unbreakable depth under the jaws must lie in [0, 0.4) diameters");
-  if (!(spec.jaw_stiffness_factor > 0.0 && std::isfinite(spec.jaw_stiffness_factor)))
-    throw std::invalid_argument("Brazilian test: the jaws' stiffness factor must be positive");
-  if (!(spec.jaw_radius_ratio == 0.0 || spec.jaw_radius_ratio >= 1.0))
-    throw std::invalid_argument(
-        "Brazilian test: the jaws' radius must be at least the disc's (ratio >= 1), or 0 for flat "
-        "platens");
   add_platens(m, e, area, spec.disc_strain_per_step);
-  if (spec.jaw_radius_ratio > 0.0) {
-    // Jaws on the disc's extremes along z, curved about its axis (y); their edges reach 0.8 of
-    // the disc's radius sideways, so they never close on its flanks.
-    const double radius = spec.jaw_radius_ratio * 0.5 * span;
-    const double half_angle = std::asin(0.8 / spec.jaw_radius_ratio);
-    for (Wall& w : m.walls) {
-      const Vec3 apex(out.centre.x(), out.centre.y(), w.point.z());
-      Wall jaw = Wall::jaw(w.name, apex, w.normal, Vec3::UnitY(), radius, half_angle);
-      jaw.area = w.area, jaw.velocity = w.velocity;
-      // The rim is rough at the grain scale: a grain beside the lowest one may reach past the
-      // jaw's curve. Back the jaw off until it only touches.
-      double overlap = 0.0;
-      for (size_t k = 0; k < p.size(); ++k)
-        if (jaw.covers(p.x[k])) overlap = std::max(overlap, p.r[k] - jaw.distance(p.x[k]));
-      jaw.point -= overlap * jaw.normal;
-      w = jaw;
-    }
-    m.interactions = Interactions{};
-    rebuild_neighbors(m, true);
-  }
+  if (spec.jaw_radius_ratio > 0.0) curve_the_platens(m, out.centre, span, spec.jaw_radius_ratio);
   // Frictionless platens let a disc loaded a little off its diameter roll and slide out from
   // between them; the jaws of a Brazilian test hold it.
   for (Wall& w : m.walls) w.friction = 0.5, w.stiffness_factor = spec.jaw_stiffness_factor;
-  if (spec.jaw_zone_depth > 0.0) {
-    const double reach = 0.5 * span - spec.jaw_zone_depth * span;
-    for (ParallelBond& b : m.bonds) {
-      const double z = 0.5 * (p.x[b.i].z() + p.x[b.j].z()) - out.centre.z();
-      if (std::abs(z) > reach)
-        b.tensile_strength = b.shear_strength = std::numeric_limits<double>::infinity();
-    }
-  }
-
-  // Seating, for flat platens: the rim of a bonded disc is rough at the grain scale, so
-  // platens placed on its extremes touch one grain each. Each platen is servo-controlled to
-  // the seating load (moving at most at the loading speed), which brings the disc onto both
-  // platens, centred, before the strain control starts. Curved jaws centre the disc
-  // themselves, and against their unbreakable zones this servo does not settle (it ends
-  // 20,000 steps later at 9x the seating load): they close on the disc at once.
-  if (spec.jaw_radius_ratio == 0.0) {
-    const double seat_force = 0.5 * std::numbers::pi * spec.seating_stress * area;
-    const double speed = m.walls[0].velocity.norm();
-    for (Wall& w : m.walls) {
-      w.velocity.setZero();
-      w.servo.active = true;
-      w.servo.target_stress = seat_force / area;
-      w.servo.relaxation = 0.05;
-      w.servo.max_speed = speed;
-    }
-    int64_t seated_for = 0;
-    for (out.seating_steps = 0; out.seating_steps < spec.max_seating_steps;
-         out.seating_steps += spec.record_every) {
-      cycle(m, spec.record_every);
-      const double f0 = -m.walls[0].force.dot(m.walls[0].normal);
-      const double f1 = -m.walls[1].force.dot(m.walls[1].normal);
-      const bool seated = std::abs(f0 - seat_force) < 0.2 * seat_force &&
-                          std::abs(f1 - seat_force) < 0.2 * seat_force;
-      seated_for = seated ? seated_for + spec.record_every : 0;
-      if (seated_for >= 10 * spec.record_every) break;
-    }
-    out.seating_force = platen_force(m);
-    for (Wall& w : m.walls) w.servo.active = false;
-    m.walls[0].velocity = Vec3(0, 0, speed);
-    m.walls[1].velocity = Vec3(0, 0, -speed);
-    m.cracks.clear(); // cracks count from the strain-controlled loading on
-    if (progress) {
-      std::ostringstream msg;
-      msg << "disc seated at " << out.seating_force << " N after " << out.seating_steps << " steps";
-      progress(msg.str());
-    }
-  }
+  if (spec.jaw_zone_depth > 0.0) unbreakable_jaw_zones(m, out.centre, span, spec.jaw_zone_depth);
+  // Curved jaws centre the disc themselves, and against their unbreakable zones the seating
+  // servo does not settle (it ends 20,000 steps later at 9x the seating load): they close on
+  // the disc at once.
+  if (spec.jaw_radius_ratio == 0.0) seat_the_disc(m, spec, area, out, progress);
 
   auto row = [&](CurvePoint& c) { c.axial_stress = c.force / area; };
   // The split unloads the disc at once; past it the halves are crushed between the jaws and

@@ -347,110 +347,136 @@ struct Budget {
   bool limited() const { return left > 0; }
 };
 
-// One normal stress in its own directory. Returns false when stopped early.
-bool run_member(const fs::path& dir, const ShearRunOptions& o, Budget& budget, const ShearLog& log,
-                ShearSummary& out) {
-  const DirectShear& spec = o.test;
-  const fs::path summary_file = dir / "summary.json", cp_progress = dir / "checkpoint.json";
-  if (fs::exists(summary_file)) {
-    out = summary_from(read_json(summary_file), summary_file);
-    return true;
-  }
-  remove_leftover_temporaries(dir);
+// One normal stress's run in its own directory: its model, its progress and the files it
+// keeps there.
+struct MemberRun {
+  fs::path dir;
+  const ShearRunOptions& o;
+  std::string tag; // "sigma_n 5MPa: ", before each log line
   Model m;
   ShearProgress s;
-  const std::string tag = "sigma_n " + normal_stress_dir_name(spec.normal_stress) + ": ";
-  if (fs::exists(cp_progress)) {
-    const json progress = read_json(cp_progress);
-    s = progress_from(progress, cp_progress);
-    m = load_checkpoint_state(dir, progress, cp_progress);
-    if (log) log(tag + "resuming at step " + std::to_string(m.step));
-  } else {
-    m = load_model(o.specimen);
-    m.energy = EnergyLedger{.on = o.energy};
-    s = start_direct_shear(m, spec);
-    if (log) log(tag + "consolidating");
-  }
+
+  fs::path progress_file() const { return dir / "checkpoint.json"; }
 
   // One atomic unit: the state under a name that carries its step, then the progress that
   // names it, last; a crash between the two leaves the previous pair whole. Then the states
   // that no progress names any more go.
-  auto checkpoint = [&] {
+  void checkpoint() {
     const std::string state = checkpoint_state_name(m.step);
     save_model(dir / state, m);
     json progress = progress_json(s);
     progress["state"] = state;
     progress["step"] = m.step;
-    write_json(cp_progress, progress);
+    write_json(progress_file(), progress);
     remove_checkpoint_states(dir, state);
     write_file_atomic(dir / "curve.csv", curve_csv(s.rows));
-  };
-  auto write_frame = [&](int f) {
+  }
+
+  // Frame f: the state, its ParaView companions (bonds, smooth joints, cracks, walls and the
+  // surface as their own polydata beside it), and the collections over the frames so far.
+  void write_frame(int f) {
     create_folder(dir / "frames");
     char name[64];
     std::snprintf(name, sizeof name, "frames/frame_%04d.vtp", f);
     save_model(dir / name, m);
-    // Bonds, smooth joints, cracks, walls and the surface as their own polydata beside it.
     paraview::write_companions(dir / name, m);
     std::vector<vtk::CollectionEntry> entries;
     std::vector<paraview::CompanionFrame> parts;
     for (int k = 0; k <= f; ++k) {
       std::snprintf(name, sizeof name, "frames/frame_%04d", k);
-      const double t = s.rows[frame_row(k, o.frames, spec.rows)].time;
+      const double t = s.rows[frame_row(k, o.frames, o.test.rows)].time;
       entries.push_back({t, std::string(name) + ".vtp"});
       parts.push_back({t, dir / name});
     }
     vtk::write_pvd(dir / "frames.pvd", entries);
     paraview::write_companion_collections(dir / "frames", parts);
-  };
+  }
+
+  // The run from its checkpoint, or from the specimen.
+  void start(const ShearLog& log) {
+    if (fs::exists(progress_file())) {
+      const json progress = read_json(progress_file());
+      s = progress_from(progress, progress_file());
+      m = load_checkpoint_state(dir, progress, progress_file());
+      if (log) log(tag + "resuming at step " + std::to_string(m.step));
+    } else {
+      m = load_model(o.specimen);
+      m.energy = EnergyLedger{.on = o.energy};
+      s = start_direct_shear(m, o.test);
+      if (log) log(tag + "consolidating");
+    }
+  }
+};
+
+// The progress line of a run; the time left is the steps left at the shear phase's pace so
+// far in this process.
+class ProgressLine {
+public:
+  std::string operator()(const Model& model, const ShearProgress& p, const DirectShear& spec) {
+    const ShearRow r = read_shear_box(model, p);
+    char line[256];
+    if (p.phase == ShearProgress::Phase::consolidate) {
+      std::snprintf(line, sizeof line, "consolidating: sigma_n %.3f / %.3f MPa, step %ld",
+                    r.normal_stress / 1e6, spec.normal_stress / 1e6, static_cast<long>(model.step));
+      return line;
+    }
+    if (shear_step_began_ < 0) shear_step_began_ = model.step, shear_began_ = Clock::now();
+    const double elapsed = std::chrono::duration<double>(Clock::now() - shear_began_).count();
+    const int64_t done = model.step - shear_step_began_;
+    const double eta = done > 0 ? elapsed / static_cast<double>(done) *
+                                      static_cast<double>(shear_steps_left(model, spec, p))
+                                : NAN;
+    std::snprintf(line, sizeof line,
+                  "shear %.3f / %.3f mm, tau %.3f MPa, sigma_n %.3f MPa, cracks %ld (on joint "
+                  "%ld), left %s",
+                  r.shear_displacement * 1e3, spec.shear_displacement * 1e3, r.shear_stress / 1e6,
+                  r.normal_stress / 1e6, static_cast<long>(r.cracks_tension + r.cracks_shear),
+                  static_cast<long>(r.cracks_on_joint), duration(eta).c_str());
+    return line;
+  }
+
+private:
+  Clock::time_point shear_began_ = Clock::now();
+  int64_t shear_step_began_ = -1;
+};
+
+// One normal stress in its own directory. Returns false when stopped early.
+bool run_member(const fs::path& dir, const ShearRunOptions& o, Budget& budget, const ShearLog& log,
+                ShearSummary& out) {
+  const DirectShear& spec = o.test;
+  const fs::path summary_file = dir / "summary.json";
+  if (fs::exists(summary_file)) {
+    out = summary_from(read_json(summary_file), summary_file);
+    return true;
+  }
+  remove_leftover_temporaries(dir);
+  MemberRun run{dir, o, "sigma_n " + normal_stress_dir_name(spec.normal_stress) + ": ", {}, {}};
+  run.start(log);
 
   ShearEvents ev;
   auto last_print = Clock::now();
-  // The time left is the steps left at the shear phase's pace so far in this process.
-  auto shear_began = Clock::now();
-  int64_t shear_step_began = -1;
+  ProgressLine progress_line;
   bool stopped = false;
   ev.phase_change = [&](const std::string& what) {
-    if (log) log(tag + what);
+    if (log) log(run.tag + what);
   };
   ev.row = [&](const ShearRow&) {
     if (o.frames <= 0) return;
-    const int index = s.rows_done - 1;
+    const int index = run.s.rows_done - 1;
     for (int f = 0; f <= o.frames; ++f)
       if (frame_row(f, o.frames, spec.rows) == index) {
-        write_frame(f);
+        run.write_frame(f);
         break;
       }
   };
   ev.after_step = [&](const Model& model, const ShearProgress& p) {
     if (o.checkpoint_every > 0 && model.step % o.checkpoint_every == 0 &&
         p.phase != ShearProgress::Phase::done)
-      checkpoint();
+      run.checkpoint();
     if (log &&
         std::chrono::duration<double>(Clock::now() - last_print).count() >= o.progress_seconds) {
       last_print = Clock::now();
-      const ShearRow r = read_shear_box(model, p);
-      char line[256];
-      if (p.phase == ShearProgress::Phase::consolidate) {
-        std::snprintf(line, sizeof line, "consolidating: sigma_n %.3f / %.3f MPa, step %ld",
-                      r.normal_stress / 1e6, spec.normal_stress / 1e6,
-                      static_cast<long>(model.step));
-      } else {
-        if (shear_step_began < 0) shear_step_began = model.step, shear_began = Clock::now();
-        const double elapsed = std::chrono::duration<double>(Clock::now() - shear_began).count();
-        const int64_t done = model.step - shear_step_began;
-        const double eta = done > 0 ? elapsed / static_cast<double>(done) *
-                                          static_cast<double>(shear_steps_left(model, spec, p))
-                                    : NAN;
-        std::snprintf(line, sizeof line,
-                      "shear %.3f / %.3f mm, tau %.3f MPa, sigma_n %.3f MPa, cracks %ld (on joint "
-                      "%ld), left %s",
-                      r.shear_displacement * 1e3, spec.shear_displacement * 1e3,
-                      r.shear_stress / 1e6, r.normal_stress / 1e6,
-                      static_cast<long>(r.cracks_tension + r.cracks_shear),
-                      static_cast<long>(r.cracks_on_joint), duration(eta).c_str());
-      }
-      log(tag + line);
+      log(run.tag + progress_line(model, p, spec));
     }
     if ((budget.limited() && --budget.left == 0) || interrupt_signal() != 0) {
       stopped = true;
@@ -459,23 +485,24 @@ bool run_member(const fs::path& dir, const ShearRunOptions& o, Budget& budget, c
     return true;
   };
   try {
-    run_direct_shear(m, spec, s, ev);
+    run_direct_shear(run.m, spec, run.s, ev);
   } catch (const ShearInstability& e) {
-    checkpoint(); // the state and the curve up to the instability, to look at
-    throw ShearInstability(tag + e.what() + " (checkpoint and curve.csv in " + dir.string() + ")");
+    run.checkpoint(); // the state and the curve up to the instability, to look at
+    throw ShearInstability(run.tag + e.what() + " (checkpoint and curve.csv in " + dir.string() +
+                           ")");
   }
-  if (stopped && s.phase != ShearProgress::Phase::done) {
-    checkpoint();
-    budget.stopped_at_step = m.step;
+  if (stopped && run.s.phase != ShearProgress::Phase::done) {
+    run.checkpoint();
+    budget.stopped_at_step = run.m.step;
     if (log && interrupt_signal() == 0)
-      log(tag + "stopped at step " + std::to_string(m.step) + ", checkpoint written");
+      log(run.tag + "stopped at step " + std::to_string(run.m.step) + ", checkpoint written");
     return false;
   }
-  out = summarize_shear(s.rows, spec);
-  write_file_atomic(dir / "curve.csv", curve_csv(s.rows));
-  save_model(dir / "final.vtp", m);
-  write_json(summary_file, summary_json(out, o, s, joint_area_of(m), m.energy));
-  fs::remove(cp_progress);
+  out = summarize_shear(run.s.rows, spec);
+  write_file_atomic(dir / "curve.csv", curve_csv(run.s.rows));
+  save_model(dir / "final.vtp", run.m);
+  write_json(summary_file, summary_json(out, o, run.s, joint_area_of(run.m), run.m.energy));
+  fs::remove(run.progress_file());
   remove_checkpoint_states(dir, "");
   return true;
 }
