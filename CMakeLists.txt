@@ -39,6 +39,12 @@ rj_require(OpenMP DEBIAN "g++ (libgomp)")
 rj_require(VTK 9 COMPONENTS CommonCore CommonDataModel IOXML IOImage RenderingCore
            RenderingOpenGL2 InteractionStyle RenderingFreeType ChartsCore ViewsContext2D
            RenderingContextOpenGL2 RenderingAnnotation DEBIAN libvtk9-dev)
+# MPI (Debian's Open MPI): rj-shear shares a series' runs and rj-calibrate a trial's seeds
+# between ranks (docs/cluster.md). Off, the default: every tool is one process, as always.
+option(ROCKJOINT_MPI "Build rj-shear and rj-calibrate to share their work between MPI ranks" OFF)
+if(ROCKJOINT_MPI)
+  rj_require(MPI COMPONENTS CXX DEBIAN "libopenmpi-dev openmpi-bin")
+endif()
 find_package(PkgConfig QUIET)
 if(NOT PkgConfig_FOUND)
   message(FATAL_ERROR "rockjoint: pkg-config not found: install the Debian package pkg-config")

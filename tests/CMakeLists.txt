@@ -31,6 +31,20 @@ add_test(NAME DiskFull.EveryOutputIntoAFullOrReadOnlyFolderFailsInOneLineLeaving
 set_tests_properties(DiskFull.EveryOutputIntoAFullOrReadOnlyFolderFailsInOneLineLeavingNothing
                      PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT "OMP_NUM_THREADS=1")
 
+# MPI: with -DROCKJOINT_MPI=ON, 2 ranks give the files of 1; without, a launcher of several
+# processes is refused.
+if(ROCKJOINT_MPI)
+  set(_rj_ranks_test Ranks.SeriesAndSeedsAcrossTwoRanksGiveTheFilesOfOneProcess)
+  set(_rj_mpi with)
+else()
+  set(_rj_ranks_test Ranks.WithoutMpiSeveralProcessesAreRefusedInOneLine)
+  set(_rj_mpi without)
+endif()
+add_test(NAME ${_rj_ranks_test}
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/ranks.sh ${CMAKE_BINARY_DIR}/bin
+                 ${CMAKE_BINARY_DIR}/test-work/ranks ${_rj_mpi})
+set_tests_properties(${_rj_ranks_test} PROPERTIES TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1")
+
 add_subdirectory(fuzz)
 
 # The layers of src/ are enforced by the build (src/CMakeLists.txt): a file of the solve layer

@@ -3,6 +3,10 @@ file(GLOB RJ_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.
 add_library(rockjoint_cli STATIC ${RJ_CLI_SOURCES})
 target_include_directories(rockjoint_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rockjoint_cli PUBLIC rockjoint Boost::program_options)
+if(ROCKJOINT_MPI)
+  target_compile_definitions(rockjoint_cli PRIVATE RJ_WITH_MPI)
+  target_link_libraries(rockjoint_cli PUBLIC MPI::MPI_CXX)
+endif()
 
 file(GLOB RJ_TOOLS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rj-*.cpp)
 foreach(src ${RJ_TOOLS})

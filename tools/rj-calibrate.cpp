@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "common/cli.hpp"
+#include "common/ranks.hpp"
 #include "io/atomic_file.hpp"
 #include "io/material_file.hpp"
 #include "procedure/calibration.hpp"
@@ -349,7 +350,9 @@ json calibration_report(const rj::CalibrationSpec& spec, const rj::CalibrationRe
 } // namespace
 
 int main(int argc, char** argv) {
+  rj::cli::Ranks ranks(argc, argv);
   return rj::cli::run("rj-calibrate", [&] {
+    ranks.check();
     rj::install_interrupt_handlers("rj-calibrate", rj::OnInterrupt::exit_now);
     po::options_description opts = options();
     po::variables_map vm;
@@ -370,17 +373,27 @@ int main(int argc, char** argv) {
     if (threads < 0) throw std::invalid_argument("--threads must not be negative");
     if (threads > 0) omp_set_num_threads(threads);
     const bool quiet = vm.count("quiet") > 0;
+    // With several ranks, each says which it is: their seeds' lines interleave.
+    const std::string rank =
+        ranks.count() > 1 ? "rank " + std::to_string(ranks.index()) + ": " : "";
     const rj::Progress progress = [&](const std::string& s) {
-      if (!quiet) rj::cli::info("rj-calibrate", s);
+      if (!quiet) rj::cli::info("rj-calibrate", rank + s);
     };
     const rj::CompressionTestSpec test = test_spec(vm);
-    if (vm.count("test")) return run_one_test(vm, test, progress);
+    if (vm.count("test")) return ranks.first() ? run_one_test(vm, test, progress) : 0;
 
-    const rj::CalibrationSpec spec = calibration_spec(vm, test, threads, progress);
+    rj::CalibrationSpec spec = calibration_spec(vm, test, threads, progress);
+    spec.share = ranks.share();
     const rj::MaterialFile start = rj::read_material_file(vm["material"].as<std::string>());
     const bool tensile = spec.targets.tensile.has_value();
     const rj::CalibrationResult r = rj::calibrate(
-        start, spec, [&](const rj::CalibrationRow& row) { print_row(row, tensile); }, progress);
+        start, spec,
+        [&](const rj::CalibrationRow& row) {
+          if (ranks.first()) print_row(row, tensile);
+        },
+        progress);
+    // Every rank holds the same result; rank 0 writes it.
+    if (!ranks.first()) return r.converged ? 0 : 3;
 
     rj::MaterialFile best = r.best;
     best.calibration = rj::calibration_record(spec, r);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/cli.hpp"
+#include "common/ranks.hpp"
 #include "model/units.hpp"
 #include "run/interrupt.hpp"
 #include "run/shear_run.hpp"
@@ -100,9 +101,11 @@ const rj::cli::OptionNames option_names = {{"specimen", "SPECIMEN"},
                                            {"run_directory", "-o"}};
 
 int main(int argc, char** argv) {
+  rj::cli::Ranks ranks(argc, argv);
   return rj::cli::run(
       "rj-shear",
       [&] {
+        ranks.check();
         po::options_description opts = options();
         po::positional_options_description pos;
         pos.add("specimen", 1);
@@ -120,8 +123,11 @@ int main(int argc, char** argv) {
         const long stop_after = vm["stop-after"].as<long>();
         if (stop_after < 0) throw std::invalid_argument("--stop-after must not be negative");
         const bool quiet = vm.count("quiet") > 0;
+        // With several ranks, each says which it is: their runs' lines interleave.
+        const std::string rank =
+            ranks.count() > 1 ? "rank " + std::to_string(ranks.index()) + ": " : "";
         const rj::ShearLog log = [&](const std::string& s) {
-          if (!quiet) rj::cli::info("rj-shear", s);
+          if (!quiet) rj::cli::info("rj-shear", rank + s);
         };
 
         rj::install_interrupt_handlers("rj-shear", rj::OnInterrupt::checkpoint);
@@ -133,13 +139,13 @@ int main(int argc, char** argv) {
                 "--resume takes only the run directory (its options are kept "
                 "in run.json)");
           dir = vm["resume"].as<std::string>();
-          outcome = rj::resume_shear(dir, log, stop_after);
-          if (outcome.finished_before)
+          outcome = rj::resume_shear(dir, log, stop_after, ranks.share());
+          if (outcome.finished_before && ranks.first())
             rj::cli::info("rj-shear", dir + " had finished already: nothing to resume");
         } else {
           const rj::ShearRunOptions o = run_options(vm);
           dir = vm["output"].as<std::string>();
-          outcome = rj::run_shear(o, dir, log, stop_after);
+          outcome = rj::run_shear(o, dir, log, stop_after, ranks.share());
         }
         if (outcome.interrupted_by != 0) {
           const std::string where =
@@ -151,12 +157,14 @@ int main(int argc, char** argv) {
           return 128 + outcome.interrupted_by;
         }
         if (!outcome.finished) { // stopped by --stop-after with a checkpoint: resumable
-          std::fprintf(stderr,
-                       "rj-shear: stopped at step %ld after --stop-after; continue with: "
-                       "rj-shear --resume %s\n",
-                       static_cast<long>(outcome.stopped_at_step), dir.c_str());
+          if (outcome.stopped_at_step > 0)
+            std::fprintf(stderr,
+                         "rj-shear: %sstopped at step %ld after --stop-after; continue with: "
+                         "rj-shear --resume %s\n",
+                         rank.c_str(), static_cast<long>(outcome.stopped_at_step), dir.c_str());
           return 75;
         }
+        if (!ranks.first()) return 0; // rank 0 reports the series
         std::printf("%-14s %-16s %-16s %-16s %-12s %-8s %-8s\n", "sigma_n_MPa", "peak_tau_MPa",
                     "peak_ds_mm", "residual_MPa", "dilation_deg", "cracks", "on_joint");
         for (const rj::ShearSummary& s : outcome.summaries)

@@ -90,15 +90,70 @@ SpecimenSpec calibration_disc(const MaterialFile& m, const CalibrationSpecimens&
   return specimen_spec_for(m, SpecimenShape::disc, s.disc_size, s.rmin, s.ratio, seed);
 }
 
+namespace {
+
+// A seed's result as the doubles a process sends the others, and back.
+constexpr size_t seed_block = 9;
+
+void put_seed(const SeedResult& r, bool failed, double* v) {
+  v[0] = static_cast<double>(r.seed), v[1] = static_cast<double>(r.particles);
+  v[2] = static_cast<double>(r.disc_particles), v[3] = r.ucs, v[4] = r.young, v[5] = r.poisson;
+  v[6] = r.tensile, v[7] = r.split ? 1.0 : 0.0, v[8] = failed ? 1.0 : 0.0;
+}
+
+SeedResult seed_from(const double* v) {
+  SeedResult r;
+  r.seed = static_cast<uint64_t>(v[0]), r.particles = static_cast<size_t>(v[1]);
+  r.disc_particles = static_cast<size_t>(v[2]), r.ucs = v[3], r.young = v[4], r.poisson = v[5];
+  r.tensile = v[6], r.split = v[7] != 0.0;
+  return r;
+}
+
+// One seed's cylinder (and disc) made from the material and tested.
+SeedResult test_seed(const MaterialFile& m, const CalibrationSpec& spec, uint64_t seed,
+                     bool with_disc, std::string& said) {
+  const CalibrationSpecimens& s = spec.specimens;
+  SeedResult r;
+  r.seed = seed;
+  const SpecimenSpec cs = calibration_cylinder(m, s, r.seed);
+  SpecimenReport rep;
+  const Model cylinder = make_specimen(m.material, cs, &rep);
+  r.particles = rep.particles;
+  const UcsResult u = run_ucs(cylinder, spec.test, {}, cs.size.x());
+  r.ucs = u.ucs, r.young = u.young_secant, r.poisson = u.poisson;
+  std::ostringstream msg;
+  msg << "seed " << r.seed << ": " << r.particles << " particles, UCS " << r.ucs / 1e6 << " MPa, E "
+      << r.young / 1e9 << " GPa, nu " << r.poisson;
+  if (with_disc) {
+    const SpecimenSpec ds = calibration_disc(m, s, r.seed);
+    SpecimenReport drep;
+    const Model disc = make_specimen(m.material, ds, &drep);
+    r.disc_particles = drep.particles;
+    const BrazilianResult b = run_brazilian(disc, spec.test, {}, ds.size.x(), ds.size.y());
+    r.tensile = b.tensile_strength, r.split = b.split;
+    msg << "; disc of " << r.disc_particles << " particles: sigma_t " << r.tensile / 1e6 << " MPa"
+        << (r.split ? "" : " (did not split: a lower bound)");
+  }
+  said = msg.str();
+  return r;
+}
+
+} // namespace
+
 TrialResult test_material(const MaterialFile& m, const CalibrationSpec& spec,
                           const Progress& progress) {
   const CalibrationSpecimens& s = spec.specimens;
   if (s.seeds.empty()) throw std::invalid_argument("calibration: no seeds given");
   if (spec.threads < 0) throw std::invalid_argument("calibration: negative thread count");
   const bool with_disc = s.disc_size.minCoeff() > 0.0;
-  const int n = static_cast<int>(s.seeds.size());
+  const ProcessShare& share = spec.share;
+  // This process's seeds (all of them, alone).
+  std::vector<int> mine;
+  for (size_t k = 0; k < s.seeds.size(); ++k)
+    if (share.mine(k)) mine.push_back(static_cast<int>(k));
+  const int n = static_cast<int>(mine.size());
   const int threads = spec.threads > 0 ? spec.threads : omp_get_max_threads();
-  const int outer = std::clamp(threads, 1, n);
+  const int outer = std::clamp(threads, 1, std::max(n, 1));
   const int inner = std::max(1, threads / outer);
   std::vector<SeedResult> rows(s.seeds.size());
   std::vector<std::exception_ptr> errors(s.seeds.size());
@@ -110,38 +165,36 @@ TrialResult test_material(const MaterialFile& m, const CalibrationSpec& spec,
   const int levels = omp_get_max_active_levels();
   omp_set_max_active_levels(inner > 1 ? 2 : 1);
   // Each seed is independent and the solver's results do not depend on its thread count: the
-  // rows are the same whatever the threads.
+  // rows are the same whatever the threads, and whatever process tests them.
 #pragma omp parallel for num_threads(outer) schedule(dynamic, 1)
-  for (int k = 0; k < n; ++k) {
+  for (int i = 0; i < n; ++i) {
     omp_set_num_threads(inner);
+    const int k = mine[i];
     try {
-      SeedResult& r = rows[k];
-      r.seed = s.seeds[k];
-      const SpecimenSpec cs = calibration_cylinder(m, s, r.seed);
-      SpecimenReport rep;
-      const Model cylinder = make_specimen(m.material, cs, &rep);
-      r.particles = rep.particles;
-      const UcsResult u = run_ucs(cylinder, spec.test, {}, cs.size.x());
-      r.ucs = u.ucs, r.young = u.young_secant, r.poisson = u.poisson;
-      std::ostringstream msg;
-      msg << "seed " << r.seed << ": " << r.particles << " particles, UCS " << r.ucs / 1e6
-          << " MPa, E " << r.young / 1e9 << " GPa, nu " << r.poisson;
-      if (with_disc) {
-        const SpecimenSpec ds = calibration_disc(m, s, r.seed);
-        SpecimenReport drep;
-        const Model disc = make_specimen(m.material, ds, &drep);
-        r.disc_particles = drep.particles;
-        const BrazilianResult b = run_brazilian(disc, spec.test, {}, ds.size.x(), ds.size.y());
-        r.tensile = b.tensile_strength, r.split = b.split;
-        msg << "; disc of " << r.disc_particles << " particles: sigma_t " << r.tensile / 1e6
-            << " MPa" << (r.split ? "" : " (did not split: a lower bound)");
-      }
-      say(msg.str());
+      std::string said;
+      rows[k] = test_seed(m, spec, s.seeds[k], with_disc, said);
+      say(said);
     } catch (...) {
       errors[k] = std::current_exception();
     }
   }
   omp_set_max_active_levels(levels);
+  if (!share.alone()) {
+    // Every process needs every seed's result (the next trial is computed in each); a
+    // failure anywhere fails all, after the exchange, so that no process waits for ever.
+    std::vector<double> values(seed_block * s.seeds.size(), 0.0);
+    for (int k : mine) put_seed(rows[k], errors[k] != nullptr, &values[seed_block * k]);
+    share.gather_tasks(values, seed_block);
+    for (const std::exception_ptr& e : errors)
+      if (e) std::rethrow_exception(e);
+    for (size_t k = 0; k < s.seeds.size(); ++k) {
+      if (values[seed_block * k + 8] != 0.0)
+        throw std::runtime_error("calibration: seed " + std::to_string(s.seeds[k]) +
+                                 " failed in process " +
+                                 std::to_string(k % static_cast<size_t>(share.count)));
+      if (!share.mine(k)) rows[k] = seed_from(&values[seed_block * k]);
+    }
+  }
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
   TrialResult out;

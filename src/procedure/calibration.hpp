@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "io/material_file.hpp"
+#include "model/process_share.hpp"
 #include "procedure/lab_tests.hpp"
 #include "procedure/specimen.hpp"
 
@@ -41,6 +42,9 @@ struct CalibrationSpec {
   // Seeds run in parallel on this many threads (0: omp_get_max_threads()), each seed's
   // simulations on max(1, threads / seeds) threads. The results do not depend on it.
   int threads = 0;
+  // With several processes (MPI ranks), each tests its share of the seeds and all get every
+  // result: the trials, and the calibration, are the same in every process and as in one.
+  ProcessShare share;
 };
 
 // One seed's specimens under one material.

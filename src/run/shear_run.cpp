@@ -527,12 +527,14 @@ std::string series_csv(const std::vector<ShearSummary>& list,
 }
 
 ShearOutcome run_dir(const fs::path& dir, const ShearRunOptions& o, const ShearLog& log,
-                     int64_t stop_after) {
+                     int64_t stop_after, const ProcessShare& share) {
   Budget budget{stop_after};
   ShearOutcome outcome;
   const bool series = o.normal_stresses.size() > 1;
   std::vector<std::string> names;
-  for (const double& sn : o.normal_stresses) {
+  for (size_t k = 0; k < o.normal_stresses.size(); ++k) {
+    if (!share.mine(k)) continue;
+    const double sn = o.normal_stresses[k];
     ShearRunOptions one = o;
     one.test.normal_stress = sn;
     one.normal_stresses = {sn};
@@ -545,13 +547,31 @@ ShearOutcome run_dir(const fs::path& dir, const ShearRunOptions& o, const ShearL
     ShearSummary summary;
     const bool done = run_member(member, one, budget, log, summary);
     if (done) outcome.summaries.push_back(summary), names.push_back(name);
-    if (!done || (interrupt_signal() != 0 && &sn != &o.normal_stresses.back())) {
+    if (!done || (interrupt_signal() != 0 && k + 1 < o.normal_stresses.size())) {
       outcome.interrupted_by = interrupt_signal();
       outcome.stopped_at_step = done ? 0 : budget.stopped_at_step;
+      if (share.alone()) return outcome;
+      break; // the others wait at the barrier
+    }
+  }
+  if (!share.alone()) {
+    // The runs of the others, from their files: what one process would hold in memory.
+    share.barrier();
+    outcome.summaries.clear(), names.clear();
+    for (double sn : o.normal_stresses) {
+      const std::string name = series ? normal_stress_dir_name(sn) : ".";
+      const fs::path file = dir / name / "summary.json";
+      if (!fs::exists(file)) return outcome;
+      outcome.summaries.push_back(summary_from(read_json(file), file)), names.push_back(name);
+    }
+    if (share.index != 0) {
+      share.barrier(); // series.csv is written
+      outcome.finished = true;
       return outcome;
     }
   }
   if (series) write_file_atomic(dir / "series.csv", series_csv(outcome.summaries, names));
+  if (!share.alone()) share.barrier();
   outcome.finished = true;
   return outcome;
 }
@@ -565,7 +585,7 @@ std::string normal_stress_dir_name(double sigma_n) {
 }
 
 ShearOutcome run_shear(const ShearRunOptions& options, const fs::path& dir, const ShearLog& log,
-                       int64_t stop_after_steps) {
+                       int64_t stop_after_steps, const ProcessShare& share) {
   if (options.normal_stresses.empty())
     throw ParameterError("normal_stresses", "no normal stress given");
   for (double sn : options.normal_stresses)
@@ -597,12 +617,18 @@ ShearOutcome run_shear(const ShearRunOptions& options, const fs::path& dir, cons
     t.normal_stress = options.normal_stresses.front();
     start_direct_shear(m, t);
   }
-  create_folder(dir);
-  write_json(dir / "run.json", options_json(options, options.normal_stresses.size() > 1));
-  return run_dir(dir, options, log, stop_after_steps);
+  // Every process has checked the folder before the first writes to it.
+  if (!share.alone()) share.barrier();
+  if (share.index == 0) {
+    create_folder(dir);
+    write_json(dir / "run.json", options_json(options, options.normal_stresses.size() > 1));
+  }
+  if (!share.alone()) share.barrier();
+  return run_dir(dir, options, log, stop_after_steps, share);
 }
 
-ShearOutcome resume_shear(const fs::path& dir, const ShearLog& log, int64_t stop_after_steps) {
+ShearOutcome resume_shear(const fs::path& dir, const ShearLog& log, int64_t stop_after_steps,
+                          const ProcessShare& share) {
   const fs::path file = dir / "run.json";
   if (!fs::exists(file))
     throw std::runtime_error(dir.string() + ": not a run directory (no run.json)");
@@ -612,7 +638,9 @@ ShearOutcome resume_shear(const fs::path& dir, const ShearLog& log, int64_t stop
   for (double sn : o.normal_stresses)
     finished =
         finished && fs::exists(dir / (series ? normal_stress_dir_name(sn) : ".") / "summary.json");
-  ShearOutcome outcome = run_dir(dir, o, log, stop_after_steps);
+  // Every process has seen what was finished before any goes on.
+  if (!share.alone()) share.barrier();
+  ShearOutcome outcome = run_dir(dir, o, log, stop_after_steps, share);
   outcome.finished_before = finished;
   return outcome;
 }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "model/process_share.hpp"
 #include "procedure/direct_shear.hpp"
 
 namespace rj {
@@ -38,13 +39,19 @@ struct ShearOutcome {
 // Runs the test or series into dir (created; refused when it holds a run already). With
 // stop_after_steps > 0 it stops after that many steps, leaving a checkpoint (a batch job's
 // time limit, or a test of resuming).
+//
+// Several processes (MPI ranks) may run one series together, on a folder they all see: each
+// runs its share of the normal stresses (run k in process k mod count), and the files are
+// those one process writes. stop_after_steps then counts each process's steps; the outcome's
+// summaries and `finished` are the whole series', in every process.
 ShearOutcome run_shear(const ShearRunOptions& options, const std::filesystem::path& dir,
-                       const ShearLog& log = {}, int64_t stop_after_steps = 0);
+                       const ShearLog& log = {}, int64_t stop_after_steps = 0,
+                       const ProcessShare& share = {});
 
 // Continues the run or series in dir from its checkpoints; finished runs are kept as they
 // are. The results equal those of the uninterrupted run.
 ShearOutcome resume_shear(const std::filesystem::path& dir, const ShearLog& log = {},
-                          int64_t stop_after_steps = 0);
+                          int64_t stop_after_steps = 0, const ProcessShare& share = {});
 
 // The name of a series member's directory: the normal stress in MPa, e.g. "5MPa", "0.5MPa".
 std::string normal_stress_dir_name(double sigma_n);

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "common/ranks.hpp"
 #include "io/option_error.hpp"
 #include "model/parameter_error.hpp"
 
@@ -15,14 +16,17 @@ int run(const char* tool, const std::function<int()>& body, const OptionNames& o
     return body();
   } catch (const po::error& e) {
     std::cerr << tool << ": error: " << option_error_message(e) << " (see " << tool << " --help)\n";
+    Ranks::abort_all(2);
     return 2;
   } catch (const ParameterError& e) {
     const auto option = options.find(e.parameter());
     std::cerr << tool << ": error: " << (option != options.end() ? option->second + ": " : "")
               << e.what() << "\n";
+    Ranks::abort_all(1);
     return 1;
   } catch (const std::exception& e) {
     std::cerr << tool << ": error: " << e.what() << "\n";
+    Ranks::abort_all(1);
     return 1;
   }
 }

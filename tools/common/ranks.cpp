@@ -1,0 +1,91 @@
+#include "common/ranks.hpp"
+
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#ifdef RJ_WITH_MPI
+#include <mpi.h>
+#endif
+
+namespace rj::cli {
+
+namespace {
+
+// The number of processes a launcher started, from the environment Open MPI, MPICH and Slurm
+// set: a tool built without MPI can then say so instead of running the same job in each.
+int launched_processes() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* v = std::getenv(name)) return std::atoi(v);
+  return 1;
+}
+
+#ifdef RJ_WITH_MPI
+bool several_ranks = false;
+
+void gather_tasks(std::vector<double>& values, size_t block, int index, int count) {
+  const size_t tasks = block > 0 ? values.size() / block : 0;
+  // Each rank sends its own tasks' blocks in task order; task k belongs to rank k mod count.
+  std::vector<int> counts(count, 0), displs(count, 0);
+  for (size_t k = 0; k < tasks; ++k) counts[k % count] += static_cast<int>(block);
+  for (int r = 1; r < count; ++r) displs[r] = displs[r - 1] + counts[r - 1];
+  std::vector<double> mine;
+  for (size_t k = static_cast<size_t>(index); k < tasks; k += static_cast<size_t>(count))
+    mine.insert(mine.end(), values.begin() + static_cast<long>(k * block),
+                values.begin() + static_cast<long>((k + 1) * block));
+  std::vector<double> all(values.size());
+  MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, all.data(), counts.data(),
+                 displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+  std::vector<size_t> next(count, 0);
+  for (size_t k = 0; k < tasks; ++k) {
+    const int r = static_cast<int>(k % count);
+    std::copy_n(all.begin() + displs[r] + static_cast<long>(next[r]), block,
+                values.begin() + static_cast<long>(k * block));
+    next[r] += block;
+  }
+}
+#endif
+
+} // namespace
+
+Ranks::Ranks(int& argc, char**& argv) {
+#ifdef RJ_WITH_MPI
+  MPI_Init(&argc, &argv);
+  MPI_Comm_rank(MPI_COMM_WORLD, &share_.index);
+  MPI_Comm_size(MPI_COMM_WORLD, &share_.count);
+  several_ranks = share_.count > 1;
+  if (several_ranks) {
+    share_.barrier = [] { MPI_Barrier(MPI_COMM_WORLD); };
+    share_.gather_tasks = [index = share_.index, count = share_.count](std::vector<double>& v,
+                                                                       size_t block) {
+      gather_tasks(v, block, index, count);
+    };
+  }
+#else
+  (void)argc, (void)argv;
+  launched_ = launched_processes();
+#endif
+}
+
+void Ranks::check() const {
+  if (launched_ > 1 && share_.count == 1)
+    throw std::runtime_error("started as " + std::to_string(launched_) +
+                             " processes, but this rockjoint is built without MPI: rebuild "
+                             "with -DROCKJOINT_MPI=ON, or run one process");
+}
+
+Ranks::~Ranks() {
+#ifdef RJ_WITH_MPI
+  MPI_Finalize();
+#endif
+}
+
+void Ranks::abort_all(int code) {
+#ifdef RJ_WITH_MPI
+  if (several_ranks) MPI_Abort(MPI_COMM_WORLD, code);
+#else
+  (void)code;
+#endif
+}
+
+} // namespace rj::cli
