@@ -392,8 +392,12 @@ int main(int argc, char** argv) {
           if (ranks.first()) print_row(row, tensile);
         },
         progress);
-    // Every rank holds the same result; rank 0 writes it.
-    if (!ranks.first()) return r.converged ? 0 : 3;
+    // Every rank holds the same result; rank 0 writes it, and the others wait for that: a
+    // rank's non-zero exit (3, not converged) makes the launcher end the rest.
+    if (!ranks.first()) {
+      ranks.barrier();
+      return r.converged ? 0 : 3;
+    }
 
     rj::MaterialFile best = r.best;
     best.calibration = rj::calibration_record(spec, r);
@@ -404,6 +408,7 @@ int main(int argc, char** argv) {
     rj::write_material_file(vm["output"].as<std::string>(), best, heading.str());
     rj::write_file_atomic(vm["report"].as<std::string>(),
                           calibration_report(spec, r).dump(1) + "\n");
+    ranks.barrier();
     if (!r.converged) {
       rj::cli::info("rj-calibrate", r.message + "; the best result is written");
       return 3;

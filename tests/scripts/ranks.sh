@@ -63,8 +63,14 @@ done
 # A trial's seeds: rank 0 tests seeds 1 and 3, rank 1 seed 2; the same calibration.
 cal=(--material "$material" --target-ucs 142.5MPa --target-young 48.4GPa --target-poisson 0.25
   --seeds 3 --max-iterations 1 --rmin 0.8mm --diameter 16mm --threads 1 -q)
-"$bin/rj-calibrate" "${cal[@]}" -o one.ini --report one.json > one.txt
-"${mpirun[@]}" "$bin/rj-calibrate" "${cal[@]}" -o two.ini --report two.json > two.txt
+"$bin/rj-calibrate" "${cal[@]}" -o one.ini --report one.json > one.txt 2> one.err
+one_code=$?
+"${mpirun[@]}" "$bin/rj-calibrate" "${cal[@]}" -o two.ini --report two.json > two.txt 2> two.err
+two_code=$?
+# One iteration does not converge (3); every rank ends so, none cut short by the others.
+check "calibration: the exit code of 1 process ($one_code) on 2 ranks ($two_code)" \
+  test "$two_code" = "$one_code"
+check "calibration: no rank was ended early" bash -c "! grep -q 'stopped by' two.err"
 check "calibration: material file identical on 2 ranks" cmp -s one.ini two.ini
 check "calibration: report identical on 2 ranks" cmp -s one.json two.json
 check "calibration: printed rows identical" cmp -s one.txt two.txt

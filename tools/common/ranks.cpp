@@ -12,6 +12,7 @@ namespace rj::cli {
 
 namespace {
 
+#ifndef RJ_WITH_MPI
 // The number of processes a launcher started, from the environment Open MPI, MPICH and Slurm
 // set: a tool built without MPI can then say so instead of running the same job in each.
 int launched_processes() {
@@ -19,6 +20,7 @@ int launched_processes() {
     if (const char* v = std::getenv(name)) return std::atoi(v);
   return 1;
 }
+#endif
 
 #ifdef RJ_WITH_MPI
 bool several_ranks = false;

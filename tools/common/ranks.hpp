@@ -23,6 +23,10 @@ public:
   int index() const { return share_.index; }
   int count() const { return share_.count; }
   bool first() const { return share_.index == 0; }
+  // Every rank waits for all (MPI_Barrier); nothing alone.
+  void barrier() const {
+    if (share_.barrier) share_.barrier();
+  }
   // The share with MPI's collectives (MPI_Barrier, MPI_Allgatherv).
   const ProcessShare& share() const { return share_; }
 
