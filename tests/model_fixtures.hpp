@@ -1,6 +1,7 @@
 #pragma once
 // Small models for the verification tests.
 #include "model/model.hpp"
+#include "procedure/bonding.hpp"
 #include "solve/neighbors.hpp"
 
 namespace rj::test {
@@ -27,6 +28,19 @@ inline Model two_spheres(double ri, double rj, double distance, const Material& 
   m.particles.add(Vec3::Zero(), ri, mat.density);
   m.particles.add(Vec3(0, 0, distance), rj, mat.density);
   m.reorder = false;
+  return m;
+}
+
+// A simple cubic lattice of nx x ny x nz spheres of radius r touching their neighbours, from
+// the origin, bonded where they touch.
+inline Model bonded_lattice(int nx, int ny, int nz, double r, const Material& mat) {
+  Model m;
+  m.material = mat;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        m.particles.add(Vec3((2 * i + 1) * r, (2 * j + 1) * r, (2 * k + 1) * r), r, mat.density);
+  install_bonds(m, 0.01 * r);
   return m;
 }
 

@@ -6,12 +6,12 @@
 #include <cmath>
 #include <numbers>
 
-#include "state/model_state.hpp"
-#include "procedure/insert_joint.hpp"
 #include "joint/joint_surface.hpp"
 #include "model_fixtures.hpp"
 #include "procedure/bonding.hpp"
+#include "procedure/insert_joint.hpp"
 #include "solve/cycle.hpp"
+#include "state/model_state.hpp"
 #include "surface/synthetic.hpp"
 
 namespace rj {
@@ -290,14 +290,7 @@ TEST(ClusterFrames, ABondedPairKeepsItsDriftAndLosesItsVibration) {
 Model jointed_lattice(int nx, int ny, int nz, double r) {
   Material mat = test::stiff_rock();
   mat.smooth_joint = joint_props();
-  Model m;
-  m.material = mat;
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i)
-        m.particles.add(Vec3((2 * i + 1) * r, (2 * j + 1) * r, (2 * k + 1) * r), r, mat.density);
-  install_bonds(m, 0.01 * r);
-  return m;
+  return test::bonded_lattice(nx, ny, nz, r, mat);
 }
 
 TEST(JointInsertion, SidesFollowTheSurfaceAndEveryPairAcrossBecomesASmoothJoint) {

@@ -43,14 +43,8 @@ const Model& everything() {
     mat.smooth_joint.normal_stiffness = 1e12;
     mat.smooth_joint.shear_stiffness = 1e12;
     mat.smooth_joint.friction = 0.6;
-    Model m;
-    m.material = mat;
     const double r = 5e-4;
-    for (int k = 0; k < 8; ++k)
-      for (int j = 0; j < 4; ++j)
-        for (int i = 0; i < 8; ++i)
-          m.particles.add(Vec3((2 * i + 1) * r, (2 * j + 1) * r, (2 * k + 1) * r), r, mat.density);
-    install_bonds(m, 0.01 * r);
+    Model m = test::bonded_lattice(8, 4, 8, r, mat);
     SyntheticSpec saw;
     saw.kind = SyntheticKind::sawtooth;
     saw.length = 0.012;

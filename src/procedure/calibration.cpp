@@ -179,24 +179,23 @@ TrialResult test_material(const MaterialFile& m, const CalibrationSpec& spec,
     }
   }
   omp_set_max_active_levels(levels);
+  // Every process needs every seed's result (the next trial is computed in each). A failure
+  // anywhere fails all, after the exchange, so that no process waits for ever.
+  std::vector<double> values;
   if (!share.alone()) {
-    // Every process needs every seed's result (the next trial is computed in each); a
-    // failure anywhere fails all, after the exchange, so that no process waits for ever.
-    std::vector<double> values(seed_block * s.seeds.size(), 0.0);
+    values.assign(seed_block * s.seeds.size(), 0.0);
     for (int k : mine) put_seed(rows[k], errors[k] != nullptr, &values[seed_block * k]);
     share.gather_tasks(values, seed_block);
-    for (const std::exception_ptr& e : errors)
-      if (e) std::rethrow_exception(e);
-    for (size_t k = 0; k < s.seeds.size(); ++k) {
-      if (values[seed_block * k + 8] != 0.0)
-        throw std::runtime_error("calibration: seed " + std::to_string(s.seeds[k]) +
-                                 " failed in process " +
-                                 std::to_string(k % static_cast<size_t>(share.count)));
-      if (!share.mine(k)) rows[k] = seed_from(&values[seed_block * k]);
-    }
   }
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
+  for (size_t k = 0; k < s.seeds.size() && !share.alone(); ++k) {
+    if (values[seed_block * k + 8] != 0.0)
+      throw std::runtime_error("calibration: seed " + std::to_string(s.seeds[k]) +
+                               " failed in process " +
+                               std::to_string(k % static_cast<size_t>(share.count)));
+    if (!share.mine(k)) rows[k] = seed_from(&values[seed_block * k]);
+  }
   TrialResult out;
   out.seeds = rows;
   std::vector<double> ucs, young, poisson, tensile;
