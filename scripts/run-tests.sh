@@ -27,5 +27,7 @@ else
   # genesis of rj-bench --particles 3000: 57 s without, 104 s with, 4.7 s unsanitized).
   export ASAN_OPTIONS=abort_on_error=1:detect_stack_use_after_return=0
   export UBSAN_OPTIONS=print_stacktrace=1
+  # OSMesa keeps the framebuffers it allocates; nothing of ours is suppressed.
+  export LSAN_OPTIONS=suppressions=$PWD/../tests/sanitizer/lsan.supp
 fi
 ctest --output-on-failure -j"$(nproc)" --timeout "$timeout" "$@"
