@@ -126,10 +126,12 @@ ChartSpec envelope_chart(const post::Analysis& a, const PostFigureOptions& o) {
   spec.width = o.chart_width;
   spec.height = o.chart_height;
   double smax = 0, tmax = 0;
-  for (const post::EnvelopePoint& p : a.points) {
+  for (const post::EnvelopePoint& p : a.run_points) {
     smax = std::max(smax, p.normal_stress_pa);
     tmax = std::max(tmax, p.shear_stress_pa);
   }
+  for (const post::StressGroup& g : a.groups)
+    tmax = std::max(tmax, g.peak_shear_stress_pa.mean + g.peak_shear_stress_pa.sd);
   const double x_hi = 1.1 * smax;
   // Fitted curves may rise faster than the points: the axis shows them up to the last point.
   tmax = std::max({tmax, a.mohr_coulomb.shear_stress(smax), a.patton.shear_stress(smax)});
@@ -137,6 +139,9 @@ ChartSpec envelope_chart(const post::Analysis& a, const PostFigureOptions& o) {
   if (a.barton_z2)
     tmax = std::max(tmax, *std::max_element(a.barton_z2->shear_stress_pa.begin(),
                                             a.barton_z2->shear_stress_pa.end()));
+  if (a.grasselli)
+    tmax = std::max(tmax, *std::max_element(a.grasselli->shear_stress_pa.begin(),
+                                            a.grasselli->shear_stress_pa.end()));
   double y_lo = 0;
   if (a.mohr_coulomb.cohesion_pa < 0) y_lo = 1.1 * a.mohr_coulomb.cohesion_pa;
   spec.x_range = std::make_pair(0.0, x_hi / kMPa);
@@ -194,11 +199,48 @@ ChartSpec envelope_chart(const post::Analysis& a, const PostFigureOptions& o) {
         },
         start);
   }
+  if (a.grasselli) {
+    const post::GrasselliPrediction& g = *a.grasselli;
+    curve(
+        "Grasselli: theta*max/(C+1) " + number_label(g.roughness.parameter() / kDeg) + " deg",
+        categorical(4), ChartStyle::dashed, [&](double s) { return g.shear_stress(s); }, 0.0);
+  }
   ChartSeries measured;
-  measured.label = "measured peaks";
   measured.colour = {0, 0, 0};
   measured.style = ChartStyle::points;
   measured.marker_px = 12;
+  if (a.ensemble()) {
+    // Every seed's peak, small and grey; the means black, with ± one standard deviation.
+    ChartSeries seeds;
+    seeds.label = "each run";
+    seeds.colour = {150, 150, 150};
+    seeds.style = ChartStyle::points;
+    seeds.marker_px = 7;
+    for (const post::EnvelopePoint& p : a.run_points) {
+      seeds.x.push_back(p.normal_stress_pa / kMPa);
+      seeds.y.push_back(p.shear_stress_pa / kMPa);
+    }
+    spec.series.push_back(std::move(seeds));
+    const double cap = 0.008 * x_hi / kMPa;
+    for (const post::StressGroup& g : a.groups) {
+      if (g.runs.size() < 2) continue;
+      const double x = g.envelope_normal_stress_pa.mean / kMPa;
+      const double lo = (g.peak_shear_stress_pa.mean - g.peak_shear_stress_pa.sd) / kMPa;
+      const double hi = (g.peak_shear_stress_pa.mean + g.peak_shear_stress_pa.sd) / kMPa;
+      for (const auto& [xs, ys] : {std::pair{std::vector{x, x}, std::vector{lo, hi}},
+                                   std::pair{std::vector{x - cap, x + cap}, std::vector{lo, lo}},
+                                   std::pair{std::vector{x - cap, x + cap}, std::vector{hi, hi}}}) {
+        ChartSeries bar;
+        bar.colour = {0, 0, 0};
+        bar.x = xs;
+        bar.y = ys;
+        spec.series.push_back(std::move(bar));
+      }
+    }
+    measured.label = "mean peak +- sd";
+  } else {
+    measured.label = "measured peaks";
+  }
   for (const post::EnvelopePoint& p : a.points) {
     measured.x.push_back(p.normal_stress_pa / kMPa);
     measured.y.push_back(p.shear_stress_pa / kMPa);

@@ -11,13 +11,13 @@
 #include <memory>
 #include <unistd.h>
 
-#include "state/model_state.hpp"
 #include "joint/joint_surface.hpp"
 #include "post/report.hpp"
 #include "render/camera.hpp"
 #include "render/chart.hpp"
 #include "render/colormap.hpp"
 #include "render/post_figures.hpp"
+#include "state/model_state.hpp"
 
 using namespace rj::render;
 namespace fs = std::filesystem;
@@ -249,4 +249,49 @@ TEST(PostChart, DamageMapShowsTheDamagedHalfOfTheJoint) {
   EXPECT_GT(hot, 5000);
   EXPECT_GT(cold, 5000);
   EXPECT_LT(hot_x / std::max(hot, 1L), cold_x / std::max(cold, 1L));
+}
+
+TEST(PostChart, EnsembleEnvelopeDrawsMeansWithErrorBars) {
+  // Three seeds at 2, 6 and 10 MPa, peaks at mean − d, mean − d, mean + 2d: the sample standard
+  // deviation is √3·d, so the bars reach ±1.73 d while the grey seed points sit at −d and +2d.
+  std::vector<rj::post::Run> runs;
+  const double sn[] = {2e6, 6e6, 10e6}, d = 0.3e6, off[] = {-1, -1, 2};
+  for (int i = 0; i < 3; ++i)
+    for (int seed = 0; seed < 3; ++seed) {
+      rj::post::Run r;
+      r.name = std::to_string(i) + "_" + std::to_string(seed);
+      r.summary.normal_stress_pa = sn[i];
+      r.summary.peak_shear_stress_pa = 0.7 * sn[i] + off[seed] * d;
+      r.curve = {{0, 0, 0, 0, sn[i]}, {1, 1e-3, 1e-5, r.summary.peak_shear_stress_pa, sn[i]}};
+      runs.push_back(r);
+    }
+  const rj::post::Analysis a = rj::post::analyse(runs, {});
+  ASSERT_TRUE(a.ensemble());
+  PostFigureOptions o;
+  o.chart_width = 900;
+  o.chart_height = 700;
+  const ChartImage c = render_chart(envelope_chart(a, o));
+  const Rgb black{0, 0, 0}, grey{150, 150, 150};
+  const double sd = std::sqrt(3.0) * d;
+  for (int i = 0; i < 3; ++i) {
+    const double x = sn[i] / 1e6, mean = 0.7 * sn[i] / 1e6;
+    // The mean's marker, and the bar above and below it out to ±sd, capped there.
+    EXPECT_TRUE(
+        colour_near(c.image, c.to_pixel(x, mean).first, c.to_pixel(x, mean).second, black, 1));
+    for (double f : {-0.9, -0.6, 0.6, 0.9}) {
+      const auto [px, py] = c.to_pixel(x, mean + f * sd / 1e6);
+      EXPECT_TRUE(colour_near(c.image, px, py, black, 1)) << "bar at " << f << " sd, point " << i;
+    }
+    for (double f : {-1.0, 1.0}) {
+      const auto [px, py] = c.to_pixel(x, mean + f * sd / 1e6);
+      EXPECT_TRUE(colour_near(c.image, px - 4, py, black, 1)) << "cap, point " << i;
+      EXPECT_TRUE(colour_near(c.image, px + 4, py, black, 1)) << "cap, point " << i;
+      // Nothing black beyond the cap: the bar stops at one standard deviation.
+      const auto [qx, qy] = c.to_pixel(x, mean + f * 1.12 * sd / 1e6);
+      EXPECT_FALSE(colour_near(c.image, qx, qy, black, 1)) << "beyond the cap, point " << i;
+    }
+    // Every seed's own peak, in grey.
+    const auto [gx, gy] = c.to_pixel(x, mean + 2 * d / 1e6);
+    EXPECT_TRUE(colour_near(c.image, gx, gy, grey, 1)) << "seed point " << i;
+  }
 }

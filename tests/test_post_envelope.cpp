@@ -1,5 +1,6 @@
 // Envelope fits recover the parameters of synthetic envelopes: Patton, Barton, Mohr-Coulomb;
-// too few points and impossible inputs are refused with a message.
+// Grasselli's criterion gives the values computed by hand; too few points and impossible
+// inputs are refused with a message.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <stdexcept>
 
 #include "post/envelope_fit.hpp"
+#include "post/grasselli.hpp"
 
 using namespace rj::post;
 
@@ -151,4 +153,47 @@ TEST(PostEnvelope, JrcFromZ2IsTseCruden) {
   EXPECT_NEAR(jrc_from_z2(0.1), 32.2 - 32.47, 1e-12);
   EXPECT_NEAR(jrc_from_z2(std::pow(10.0, (10 - 32.2) / 32.47)), 10.0, 1e-9);
   EXPECT_TRUE(std::isnan(jrc_from_z2(0.0)));
+}
+
+TEST(PostEnvelope, GrasselliAgainstHandValues) {
+  // A0 0.5, θ*max 60°, C 5: θ = 10°, and 10^1.18 = 15.13561°, so φr 30° gives 45.13561°;
+  // tan 45.13561° = 1.0047386; exp(−10·1/(9·0.5·10)) = exp(−0.22222) = 0.8007374.
+  const GrasselliRoughness r{0.5, 60 * kDeg, 5};
+  EXPECT_NEAR(r.parameter() / kDeg, 10.0, 1e-12);
+  EXPECT_NEAR(grasselli_angle(r, 30 * kDeg) / kDeg, 45.13561248, 1e-7);
+  EXPECT_NEAR(grasselli_shear_stress(1 * kMPa, r, 10 * kMPa, 30 * kDeg), 1.809281917e6, 1.0);
+  // σn = σt: exp(−10/4.5) = 0.1083680, the asperities' share nearly gone.
+  EXPECT_NEAR(grasselli_shear_stress(10 * kMPa, r, 10 * kMPa, 30 * kDeg), 11.13627239e6, 10.0);
+  // Schistosity at 60° from the normal halves the exponent: θ = 40°/(3+1) = 10°, and
+  // 10^0.59 = 3.890451°; with A0 0.45, σt 8 MPa, σn 5 MPa, φr 28°:
+  // τ = 5·tan 31.890451°·(1 + exp(−10·5/(9·0.45·8))) = 3.775887 MPa.
+  const GrasselliRoughness s{0.45, 40 * kDeg, 3};
+  EXPECT_NEAR(grasselli_angle(s, 28 * kDeg, 60 * kDeg) / kDeg, 31.89045145, 1e-7);
+  EXPECT_NEAR(grasselli_shear_stress(5 * kMPa, s, 8 * kMPa, 28 * kDeg, 60 * kDeg), 3.775887095e6,
+              1.0);
+  // No normal stress, no strength; at large σn/σt it tends to σn·tan(φr + θ^1.18).
+  EXPECT_EQ(grasselli_shear_stress(0, r, 10 * kMPa, 30 * kDeg), 0.0);
+  EXPECT_NEAR(grasselli_shear_stress(1e3 * kMPa, r, 10 * kMPa, 30 * kDeg),
+              1e3 * kMPa * std::tan(45.13561248 * kDeg), 1e3);
+}
+
+TEST(PostEnvelope, GrasselliRefusesImpossibleInputs) {
+  const GrasselliRoughness r{0.5, 60 * kDeg, 5};
+  EXPECT_NE(message_of([&] { grasselli_shear_stress(1e6, r, 0, 30 * kDeg); }).find("tensile"),
+            std::string::npos);
+  EXPECT_NE(message_of([&] { grasselli_shear_stress(-1, r, 1e7, 30 * kDeg); }).find("normal"),
+            std::string::npos);
+  EXPECT_NE(message_of([&] {
+              grasselli_shear_stress(1e6, {0, 60 * kDeg, 5}, 1e7, 0);
+            }).find("A0"),
+            std::string::npos);
+  EXPECT_NE(message_of([&] {
+              grasselli_shear_stress(1e6, {0.5, 60 * kDeg, -1}, 1e7, 0);
+            }).find("C must"),
+            std::string::npos);
+  // θ = 60° with C = 0: 60^1.18 = 125° on top of φr reaches 90°.
+  EXPECT_NE(message_of([&] {
+              grasselli_shear_stress(1e6, {0.5, 60 * kDeg, 0}, 1e7, 0);
+            }).find("reaches 90"),
+            std::string::npos);
 }

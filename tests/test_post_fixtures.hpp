@@ -29,6 +29,7 @@ struct RunSpec {
   double total_displacement_m = 3e-3;
   bool final_state = false;
   double peak_normal_stress_pa = 0; // written when > 0 (rj-shear writes it)
+  double normal_stiffness_pa_per_m = 0;
 };
 
 // Shear stress rising linearly to the peak, then falling exponentially to the residual;
@@ -60,7 +61,7 @@ inline void write_run(const fs::path& dir, const RunSpec& s) {
         << k / 4 << ',' << tau << ',' << s.normal_stress_pa << ',' << k / 5 << '\n';
   }
   nlohmann::json j = {{"normal_stress_pa", s.normal_stress_pa},
-                      {"normal_stiffness_pa_per_m", 0},
+                      {"normal_stiffness_pa_per_m", s.normal_stiffness_pa_per_m},
                       {"peak_shear_stress_pa", s.peak_shear_stress_pa},
                       {"peak_shear_displacement_m", s.peak_shear_displacement_m},
                       {"residual_shear_stress_pa", residual},

@@ -81,10 +81,13 @@ TEST_F(PostSeries, SeriesExpandsInOrder) {
   EXPECT_DOUBLE_EQ(runs[1].summary.normal_stress_pa, 10e6);
   EXPECT_EQ(runs[3].name, "extra");
   EXPECT_TRUE(warnings.empty());
-  // analyse() orders by normal stress.
+  // analyse() orders by normal stress; the extra run shares 1 MPa with the series' first, so
+  // the two make one envelope point.
   const Analysis a = analyse(runs, {});
-  EXPECT_DOUBLE_EQ(a.points[0].normal_stress_pa, 1e6);
-  EXPECT_DOUBLE_EQ(a.points[3].normal_stress_pa, 10e6);
+  EXPECT_DOUBLE_EQ(a.run_points[0].normal_stress_pa, 1e6);
+  EXPECT_DOUBLE_EQ(a.run_points[3].normal_stress_pa, 10e6);
+  ASSERT_EQ(a.points.size(), 3u);
+  EXPECT_DOUBLE_EQ(a.points[2].normal_stress_pa, 10e6);
 }
 
 TEST_F(PostSeries, EnvelopeUsesTheNormalStressAtThePeak) {
@@ -199,6 +202,100 @@ TEST_F(PostSeries, SurfaceReport) {
   std::ofstream(dir / "bad.json") << R"({"z2_y": 0.1})";
   EXPECT_NE(error_of([&] { read_surface_report(dir / "bad.json"); }).find("missing key 'z2_x'"),
             std::string::npos);
+  EXPECT_FALSE(s.directional); // no rose: Grasselli has nothing to work with
+  // The rose's azimuth-0 entry gives Grasselli's parameters along the shear.
+  std::ofstream(dir / "rose.json") << R"({"z2_x": 0.2, "sampling_interval_m": 0.0005,
+      "directional": [{"azimuth_deg": 0.0, "A0": 0.45, "theta_max_deg": 40, "C": 3},
+                      {"azimuth_deg": 90.0, "A0": 0.5, "theta_max_deg": 30, "C": 2}]})";
+  const SurfaceRoughness r = read_surface_report(dir / "rose.json");
+  ASSERT_TRUE(r.directional);
+  EXPECT_DOUBLE_EQ(r.directional->a0, 0.45);
+  EXPECT_NEAR(r.directional->parameter() * 180 / M_PI, 10.0, 1e-12);
+  std::ofstream(dir / "badrose.json") << R"({"z2_x": 0.2, "sampling_interval_m": 0.0005,
+      "directional": [{"azimuth_deg": 0.0, "A0": 1.5, "theta_max_deg": 40, "C": 3}]})";
+  EXPECT_NE(error_of([&] { read_surface_report(dir / "badrose.json"); }).find("directional[0]"),
+            std::string::npos);
+}
+
+TEST_F(PostSeries, SeedEnsemblesGiveMeanAndSpreadAndTheFitsTakeTheMeans) {
+  // Three seeds at each of 1, 4 and 10 MPa, peaks scattered by -d, 0, +d about the line
+  // τ = 0.5 MPa + 0.7 σn: the means lie on it, each group's sample sd is d.
+  const double sn[] = {1e6, 4e6, 10e6}, d[] = {0.1e6, 0.2e6, 0.4e6};
+  std::vector<fs::path> dirs;
+  for (int i = 0; i < 3; ++i)
+    for (int seed = 0; seed < 3; ++seed) {
+      RunSpec s;
+      s.normal_stress_pa = sn[i];
+      s.peak_shear_stress_pa = 0.5e6 + 0.7 * sn[i] + (seed - 1) * d[i];
+      s.peak_shear_displacement_m = (0.4 + 0.1 * seed) * 1e-3;
+      dirs.push_back(dir / ("sn" + std::to_string(i) + "_seed" + std::to_string(seed)));
+      write_run(dirs.back(), s);
+    }
+  // The same stress under constant normal stiffness is another test: its own group.
+  RunSpec cns;
+  cns.normal_stress_pa = 4e6;
+  cns.normal_stiffness_pa_per_m = 1e12;
+  cns.peak_shear_stress_pa = 3.5e6;
+  dirs.push_back(dir / "cns");
+  write_run(dirs.back(), cns);
+  std::ofstream(dir / "rose.json") << R"({"z2_x": 0.2, "sampling_interval_m": 0.0005,
+      "directional": [{"azimuth_deg": 0.0, "A0": 0.45, "theta_max_deg": 40, "C": 3}]})";
+  PostOptions o;
+  o.jcs_pa = 100e6;
+  o.basic_friction = 30 * M_PI / 180;
+  o.tensile_pa = 8e6;
+  o.surface_report = dir / "rose.json";
+  const Analysis a = analyse(read_inputs(dirs), o);
+  ASSERT_TRUE(a.ensemble());
+  ASSERT_EQ(a.groups.size(), 4u);
+  EXPECT_EQ(a.groups[1].runs.size(), 3u);
+  EXPECT_EQ(a.groups[2].runs.size(), 1u); // the CNS run, after the CNL group of 4 MPa
+  EXPECT_DOUBLE_EQ(a.groups[2].normal_stiffness_pa_per_m, 1e12);
+  for (int k : {0, 1, 3}) {
+    const int i = k == 3 ? 2 : k;
+    EXPECT_NEAR(a.groups[k].peak_shear_stress_pa.mean, 0.5e6 + 0.7 * sn[i], 1e-6);
+    EXPECT_NEAR(a.groups[k].peak_shear_stress_pa.sd, d[i], 1e-6);
+    EXPECT_NEAR(a.groups[k].peak_shear_displacement_m.mean, 0.5e-3, 1e-15);
+    EXPECT_NEAR(a.groups[k].peak_shear_displacement_m.sd, 0.1e-3, 1e-15);
+  }
+  EXPECT_EQ(a.groups[2].peak_shear_stress_pa.sd, 0.0);
+  // The fits take the four means; the CNS point (3.5 MPa at 4 MPa) lies off the line.
+  ASSERT_EQ(a.points.size(), 4u);
+  EXPECT_DOUBLE_EQ(a.points[1].shear_stress_pa, a.groups[1].peak_shear_stress_pa.mean);
+  const std::vector<EnvelopePoint> means = {
+      {1e6, 1.2e6}, {4e6, 3.3e6}, {4e6, 3.5e6}, {10e6, 7.5e6}};
+  const MohrCoulombFit direct = fit_mohr_coulomb(means);
+  EXPECT_NEAR(a.mohr_coulomb.cohesion_pa, direct.cohesion_pa, 1e-3);
+  EXPECT_NEAR(a.mohr_coulomb.friction_angle, direct.friction_angle, 1e-12);
+  // Each prediction beside each mean, with its error (measured - predicted) / predicted.
+  ASSERT_TRUE(a.barton_z2 && a.grasselli);
+  for (size_t k = 0; k < a.points.size(); ++k) {
+    const double s = a.points[k].normal_stress_pa, t = a.points[k].shear_stress_pa;
+    const double b = barton_shear_stress(s, a.surface->jrc, 100e6, 30 * M_PI / 180);
+    const double g = grasselli_shear_stress(s, {0.45, 40 * M_PI / 180, 3}, 8e6, 30 * M_PI / 180);
+    EXPECT_NEAR(a.barton_z2->shear_stress_pa[k], b, 1e-6);
+    EXPECT_NEAR(a.barton_z2->errors[k], (t - b) / b, 1e-12);
+    EXPECT_NEAR(a.grasselli->shear_stress_pa[k], g, 1e-6);
+    EXPECT_NEAR(a.grasselli->errors[k], (t - g) / g, 1e-12);
+  }
+  // strength.csv: one row per group with the means, the spreads and the errors.
+  std::istringstream csv(strength_csv(a));
+  std::string header, row;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("normal_stress_pa,normal_stiffness_pa_per_m,runs,", 0), 0u);
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(csv, row)) {
+    std::vector<std::string> f;
+    std::stringstream ss(row);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    rows.push_back(f);
+  }
+  ASSERT_EQ(rows.size(), 4u);
+  ASSERT_EQ(rows[3].size(), 17u);
+  EXPECT_EQ(rows[3][2], "3");
+  EXPECT_NEAR(std::stod(rows[3][5]), 7.5e6, 1e-3);
+  EXPECT_NEAR(std::stod(rows[3][6]), 0.4e6, 1e-3);
+  EXPECT_NEAR(std::stod(rows[3][16]), a.grasselli->errors[3], 1e-12);
 }
 
 TEST_F(PostSeries, NotesForImplausibleFits) {

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "post/envelope_fit.hpp"
+#include "post/grasselli.hpp"
 #include "render/image.hpp"
 #include "test_post_fixtures.hpp"
 
@@ -158,7 +159,7 @@ TEST_F(PostTool, ReportCarriesFitsAndImages) {
     std::vector<std::string> f;
     std::stringstream ss(row);
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    ASSERT_EQ(f.size(), 17u) << row;
+    ASSERT_EQ(f.size(), 18u) << row; // grasselli_shear_stress_pa empty: no rose, no sigma_t
     const double sn = std::stod(f[2]), peak = std::stod(f[4]), barton = std::stod(f[14]);
     EXPECT_NEAR(barton, peak, 1e-6 * peak) << row;
     EXPECT_NEAR(std::stod(f[15]), rj::post::barton_shear_stress(sn, 12, kJcs, 30 * kDeg),
@@ -234,7 +235,67 @@ TEST_F(PostTool, HelpNamesEveryOptionWithItsUnit) {
   const std::string cmd = std::string(RJ_BIN_DIR) + "/rj-post --help > " + (dir / "h").string();
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const std::string help = slurp(dir / "h");
-  for (const char* s : {"--jcs", "MPa", "--basic-friction", "deg", "--surface", "--output",
-                        "series.csv", "--width", "pixels"})
+  for (const char* s :
+       {"--jcs", "MPa", "--basic-friction", "deg", "--surface", "--output", "series.csv", "--width",
+        "pixels", "--tensile", "--schistosity", "--material"})
     EXPECT_NE(help.find(s), std::string::npos) << s;
+}
+
+TEST_F(PostTool, MaterialSuppliesJcsFrictionAndTensileForBartonAndGrasselli) {
+  barton_series();
+  // A calibrated material: UCS reached 150 MPa, smooth joint friction tan 32°, a direct tensile
+  // strength of 12 MPa.
+  std::string ini = slurp(fs::path(RJ_SOURCE_DIR) / "samples/calibration/granite-calibrated.ini");
+  auto set = [&](const std::string& section, const std::string& key, const std::string& value) {
+    const size_t at = ini.find("\n" + key + " = ", ini.find("[" + section + "]"));
+    ASSERT_NE(at, std::string::npos) << key;
+    const size_t end = ini.find('\n', at + 1);
+    ini.replace(at + 1, end - at - 1, key + " = " + value);
+  };
+  set("calibration", "ucs_mean", "150MPa");
+  set("smooth_joint", "friction", "0.62486935190932746");
+  ini += "target_tensile = 12MPa\ntensile_mean = 12MPa\ntensile_sd = 0.5MPa\n"
+         "tensile_test = direct\n";
+  std::ofstream(dir / "m.ini") << ini;
+  std::ofstream(dir / "surface.json")
+      << R"({"z2_x": 0.15, "sampling_interval_m": 0.0005, "directional": [{"azimuth_deg": 0,
+            "A0": 0.48, "theta_max_deg": 35, "C": 2.5}]})";
+  const fs::path out = dir / "report";
+  const ToolRun r =
+      run_post((dir / "series").string() + " --material " + (dir / "m.ini").string() +
+                   " --surface " + (dir / "surface.json").string() + " -o " + out.string(),
+               dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("JCS = 150000000 Pa"), std::string::npos) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_NEAR(j["options"]["jcs_pa"].get<double>(), 150e6, 1e-6);
+  EXPECT_NEAR(j["options"]["tensile_strength_pa"].get<double>(), 12e6, 1e-6);
+  // φb is the smooth joint's friction angle (not the particles', 0 here).
+  const double phi = j["options"]["basic_friction_deg"].get<double>();
+  EXPECT_NEAR(phi, 32.0, 1e-9);
+  const auto& g = j["grasselli"];
+  ASSERT_FALSE(g.is_null()) << r.err;
+  const rj::post::GrasselliRoughness rough{0.48, 35 * kDeg, 2.5};
+  for (size_t k = 0; k < 3; ++k) {
+    const double sn = j["envelope_points"][k]["normal_stress_pa"].get<double>();
+    const double t = j["envelope_points"][k]["shear_stress_pa"].get<double>();
+    const double want = rj::post::grasselli_shear_stress(sn, rough, 12e6, phi * kDeg);
+    EXPECT_NEAR(g["shear_stress_pa"][k].get<double>(), want, 1e-6 * want);
+    EXPECT_NEAR(g["errors"][k].get<double>(), (t - want) / want, 1e-9);
+    const double b =
+        rj::post::barton_shear_stress(sn, rj::post::jrc_from_z2(0.15), 150e6, phi * kDeg);
+    EXPECT_NEAR(j["barton_from_z2"]["shear_stress_pa"][k].get<double>(), b, 1e-6 * b);
+  }
+  // The page shows them side by side, the same numbers.
+  const auto v = html_values(slurp(out / "report.html"));
+  EXPECT_NEAR(v.at("strength.2.grasselli_mpa") * 1e6, g["shear_stress_pa"][2].get<double>(), 1);
+  EXPECT_NEAR(v.at("strength.2.grasselli_error_percent"), 100 * g["errors"][2].get<double>(), 1e-9);
+  EXPECT_NEAR(v.at("grasselli.theta_deg"), 10.0, 1e-12);
+  // Without a tensile strength anywhere, Grasselli is skipped with a note.
+  const ToolRun s =
+      run_post((dir / "series").string() + " --jcs 150MPa --basic-friction 32deg" + " --surface " +
+                   (dir / "surface.json").string() + " -o " + (dir / "r2").string(),
+               dir);
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_NE(s.err.find("Grasselli skipped: no tensile strength"), std::string::npos) << s.err;
 }

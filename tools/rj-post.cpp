@@ -1,6 +1,8 @@
 // rj-post: the report of a direct shear test series: envelope fits (Mohr-Coulomb, Patton,
-// Barton), Barton's strength from the surface's Z2, curves and envelope as PNG charts, damage
-// maps of the final states, summary.json/csv and report.html.
+// Barton) to the mean peak of each normal stress, Barton's strength from the surface's Z2 and
+// Grasselli's from its theta*max/(C+1), curves and envelope as PNG charts, damage maps of the
+// final states, summary.json/csv, strength.csv and report.html.
+#include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <string>
@@ -38,14 +40,26 @@ int body(int argc, char** argv) {
       "from Patton's phi_b + i and enters Barton's criterion")(
       "surface", po::value<std::string>(),
       "rj-import --report JSON of the joint surface: JRC from its Z2 along the shear "
-      "(Tse & Cruden) and Barton's strength with it (needs --jcs and --basic-friction)")(
-      "width", po::value<int>()->default_value(1000), "chart width, pixels")(
+      "(Tse & Cruden) and Barton's strength with it (needs --jcs and --basic-friction), and "
+      "Grasselli's strength from its A0, theta*max and C along the shear (needs --tensile and "
+      "--basic-friction)")(
+      "tensile", po::value<std::string>(),
+      "tensile strength sigma_t of the intact rock for Grasselli's criterion, stress (Pa; kPa, "
+      "MPa, GPa), e.g. 41MPa")(
+      "schistosity", po::value<std::string>()->default_value("0"),
+      "Grasselli's alpha, the angle between the rock's schistosity and the joint's normal, "
+      "angle (deg by default; deg, rad): 0 for an isotropic rock")(
+      "material", po::value<std::string>(),
+      "material file (rj-calibrate's): supplies what is not given above, JCS from the UCS its "
+      "seeds reached, phi_b from its smooth joint's friction, sigma_t from its tensile "
+      "calibration")("width", po::value<int>()->default_value(1000), "chart width, pixels")(
       "height", po::value<int>()->default_value(650), "chart height, pixels");
   po::positional_options_description positional;
   positional.add("runs", -1);
   po::variables_map vm;
   if (!rj::cli::parse(argc, argv, kTool,
                       "rj-post RUN_DIR|SERIES_DIR... [--jcs 142.5MPa] [--basic-friction 30deg] "
+                      "[--tensile 41MPa] [--material MATERIAL.ini] "
                       "[--surface SURFACE_REPORT.json] -o REPORT_DIR",
                       options, &positional, vm))
     return 0;
@@ -62,7 +76,15 @@ int body(int argc, char** argv) {
     if (!(*post.basic_friction >= 0 && *post.basic_friction < std::numbers::pi / 2))
       throw std::invalid_argument("--basic-friction: must lie in [0, 90) degrees");
   }
+  if (vm.count("tensile")) {
+    post.tensile_pa = rj::cli::quantity(vm, "tensile", rj::Dimension::stress);
+    if (!(*post.tensile_pa > 0)) throw std::invalid_argument("--tensile: must be positive");
+  }
+  post.schistosity = rj::cli::quantity(vm, "schistosity", rj::Dimension::angle);
+  if (!(std::abs(post.schistosity) <= std::numbers::pi / 2))
+    throw std::invalid_argument("--schistosity: must lie in [-90, 90] degrees");
   if (vm.count("surface")) post.surface_report = vm["surface"].as<std::string>();
+  if (vm.count("material")) post.material = vm["material"].as<std::string>();
   rj::render::PostFigureOptions figure_options;
   figure_options.chart_width = vm["width"].as<int>();
   figure_options.chart_height = vm["height"].as<int>();
