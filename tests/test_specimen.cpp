@@ -9,18 +9,19 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <omp.h>
+#include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "common/json_number.hpp"
 #include "io/atomic_file.hpp"
 #include "io/material_file.hpp"
-#include "state/model_state.hpp"
 #include "procedure/calibration.hpp"
 #include "procedure/lab_tests.hpp"
 #include "procedure/pack.hpp"
 #include "procedure/specimen.hpp"
 #include "solve/balance.hpp"
+#include "state/model_state.hpp"
 
 namespace rj {
 namespace {
@@ -380,6 +381,70 @@ TEST(Tools, SpecimenSummaryKeepsALongJointPath) {
   EXPECT_EQ(j.at("rmin_m"), 0.0004);
   // At the precision it has always had: 0.36 as "%.6f" prints it.
   EXPECT_EQ(j.at("target_porosity"), 0.36);
+}
+
+// A scan with a corner cut off (the 20 x 28 mm surface without its quadrant x > 0, y > 6 mm):
+// a specimen centred on it fails before the genesis, naming a point with no surface and the
+// largest rectangle there is; placed on that rectangle with --joint-centre it is made, and
+// rj-import --crop max cuts the surface to it.
+TEST(Tools, SpecimenOnAScanWithACutCornerNamesWhereItFits) {
+  const ToolDir dir;
+  {
+    std::ofstream obj(dir.path / "cut.obj");
+    for (int j = 0; j <= 56; ++j)
+      for (int i = 0; i <= 40; ++i)
+        obj << "v " << -10 + 0.5 * i << ' ' << -14 + 0.5 * j << ' ' << ((i + j) % 2 ? 0.1 : -0.1)
+            << '\n'; // rough, with no trend to level away
+    for (int j = 0; j < 56; ++j)
+      for (int i = 0; i < 40; ++i) {
+        if (i >= 20 && j >= 40) continue;
+        const int a = j * 41 + i + 1, c = a + 41;
+        obj << "f " << a << ' ' << a + 1 << ' ' << c + 1 << "\nf " << a << ' ' << c + 1 << ' ' << c
+            << '\n';
+      }
+  }
+  const auto imported = dir.run("rj-import", "cut.obj --units mm -o cut.vtp --report cut.json");
+  ASSERT_EQ(imported.code, 0) << imported.err;
+  const nlohmann::json rep = nlohmann::json::parse(read_file(dir.path / "cut.json"));
+  const double cell = rep["largest_rectangle"]["cell_m"].get<double>();
+  const double cx = rep["largest_rectangle"]["centre_m"][0].get<double>();
+  const double cy = rep["largest_rectangle"]["centre_m"][1].get<double>();
+  EXPECT_NEAR(rep["largest_rectangle"]["size_m"][0].get<double>(), 0.020, 2 * cell);
+  EXPECT_NEAR(rep["largest_rectangle"]["size_m"][1].get<double>(), 0.020, 2 * cell);
+  // The conditioned surface is centred on its area's centroid: the square's centre is where the
+  // cut corner pushes it, below and to the right of the middle.
+  EXPECT_LT(cy, -0.002);
+  const std::string box = "--shape box --size 16mm,16mm,8mm --rmin 0.8mm --material " +
+                          sample_material + " --joint cut.vtp -q -o s.vtp";
+  const auto refused = dir.run("rj-specimen", box);
+  EXPECT_NE(refused.code, 0);
+  EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+  EXPECT_NE(refused.err.find("does not cover the specimen: no surface at ("), std::string::npos)
+      << refused.err;
+  EXPECT_NE(refused.err.find("the largest rectangle the surface covers is"), std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "s.vtp"));
+  std::ostringstream at;
+  at.precision(9);
+  at << " --joint-centre=" << cx << "," << cy << " --summary s.json";
+  const auto placed = dir.run("rj-specimen", box + at.str());
+  ASSERT_EQ(placed.code, 0) << placed.err;
+  const nlohmann::json s = nlohmann::json::parse(read_file(dir.path / "s.json"));
+  EXPECT_NEAR(s["joint_centre_m"][1].get<double>(), cy, 1e-9);
+  EXPECT_GT(s["smooth_joints"].get<int>(), 0);
+  // --crop max: the square itself, centred on the origin, covered everywhere.
+  const auto cropped = dir.run("rj-import", "cut.obj --units mm --crop max -o max.vtp "
+                                            "--report max.json");
+  ASSERT_EQ(cropped.code, 0) << cropped.err;
+  const nlohmann::json mx = nlohmann::json::parse(read_file(dir.path / "max.json"));
+  EXPECT_NEAR(mx["largest_rectangle"]["centre_m"][0].get<double>(), 0, 1e-9);
+  EXPECT_NEAR(mx["largest_rectangle"]["centre_m"][1].get<double>(), 0, 1e-9);
+  EXPECT_NEAR(mx["extent_m"][0].get<double>(), rep["largest_rectangle"]["size_m"][0].get<double>(),
+              1e-9);
+  const auto on_max = dir.run("rj-specimen", "--shape box --size 16mm,16mm,8mm --rmin 0.8mm "
+                                             "--material " +
+                                                 sample_material + " --joint max.vtp -q -o m.vtp");
+  EXPECT_EQ(on_max.code, 0) << on_max.err;
 }
 
 // The tools' JSON keeps the digits printf gave it, and stays JSON where printf wrote "nan".

@@ -1,11 +1,16 @@
-// Conditioning: levelling, centring, shear direction, crop, overhangs and mesh defects.
+// Conditioning: levelling, centring, shear direction, crop, overhangs and mesh defects; where a
+// surface with an irregular outline really covers the plan, and the crop to it.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <unistd.h>
 
 #include "surface/condition.hpp"
+#include "surface/coverage.hpp"
 #include "surface/overhang.hpp"
 #include "surface/surface_job.hpp"
 #include "surface/synthetic.hpp"
@@ -217,3 +222,109 @@ TEST(SurfaceCondition, RepairCountsAndRemovesDefects) {
 }
 
 } // namespace
+
+namespace {
+
+// A 20 x 28 mm grid surface at 0.5 mm, its quadrant x > 0, y > 6 mm cut away (an L-shaped
+// outline, as a scan with a missing corner).
+rj::TriangleMesh cut_corner_surface() {
+  rj::TriangleMesh m;
+  const int nx = 40, ny = 56;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      const double x = -10 * mm + 0.5 * mm * i, y = -14 * mm + 0.5 * mm * j;
+      m.vertices.emplace_back(x, y, 0.2 * mm * std::sin(x / mm) * std::cos(0.7 * y / mm));
+    }
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      if (i >= 20 && j >= 40) continue; // x > 0, y > 6 mm
+      const auto a = static_cast<uint32_t>(j * (nx + 1) + i), c = a + nx + 1;
+      m.triangles.push_back({a, a + 1, c + 1});
+      m.triangles.push_back({a, c + 1, c});
+    }
+  return m;
+}
+
+} // namespace
+
+TEST(SurfaceCoverage, LargestRectangleOfAnLShapedScan) {
+  // Covered: all of y <= 6 mm (20 x 20 mm, 400 mm2), and x <= 0 above (10 x 28 mm, 280 mm2):
+  // the largest rectangle is the lower 20 x 20 mm, centred at (0, -4) mm.
+  const rj::TriangleMesh m = cut_corner_surface();
+  const rj::PlanRectangle r = rj::largest_covered_rectangle(m, 0.25 * mm); // on the 6 mm edge
+  EXPECT_NEAR(r.length, 20 * mm, 1e-12);
+  EXPECT_NEAR(r.width, 20 * mm, 1e-12);
+  EXPECT_NEAR(r.centre_x, 0, 1e-12);
+  EXPECT_NEAR(r.centre_y, -4 * mm, 1e-12);
+  // On a grid that misses the edge, the rectangle is found to within a cell.
+  const double cell = rj::coverage_cell(m);
+  const rj::PlanRectangle g = rj::largest_covered_rectangle(m, cell);
+  EXPECT_NEAR(g.length, 20 * mm, cell);
+  EXPECT_LE(g.width, 20 * mm);
+  EXPECT_GE(g.width, 20 * mm - cell);
+  EXPECT_NEAR(g.centre_y, -4 * mm, cell);
+  // Cut away x > 0, y < -6 mm as well: the tall left half (10 x 28 mm, 280 mm2) beats the band
+  // across (20 x 12 mm).
+  rj::TriangleMesh narrow = m;
+  std::erase_if(narrow.triangles, [&](const auto& t) {
+    const Eigen::Vector3d c =
+        (narrow.vertices[t[0]] + narrow.vertices[t[1]] + narrow.vertices[t[2]]) / 3;
+    return c.x() > 0 && c.y() < -6 * mm;
+  });
+  const rj::PlanRectangle t = rj::largest_covered_rectangle(narrow, 0.25 * mm);
+  EXPECT_NEAR(t.length, 10 * mm, 1e-12);
+  EXPECT_NEAR(t.width, 28 * mm, 1e-12);
+  EXPECT_NEAR(t.centre_x, -5 * mm, 1e-12);
+  // The missing corner is found inside a box that reaches into it, and not inside one that
+  // stays clear of it.
+  const auto gap = rj::uncovered_point(m, {0, 0, 16 * mm, 16 * mm}, 0.25 * mm);
+  ASSERT_TRUE(gap);
+  EXPECT_GT(gap->x(), 0);
+  EXPECT_GT(gap->y(), 6 * mm);
+  EXPECT_FALSE(rj::uncovered_point(m, {0, -4 * mm, 20 * mm, 20 * mm}, 0.25 * mm));
+  EXPECT_THROW(rj::largest_covered_rectangle(m, 0), std::invalid_argument);
+}
+
+TEST(SurfaceCoverage, CropToAnOffCentreRectangleAndCropMax) {
+  rj::TriangleMesh m = cut_corner_surface();
+  const double area = m.total_area();
+  rj::TriangleMesh crop = m;
+  rj::crop_to_rectangle(crop, rj::PlanRectangle{-2.6 * mm, -4.1 * mm, 12.3 * mm, 15.1 * mm});
+  const rj::Bounds b = crop.bounds();
+  EXPECT_NEAR(b.min.x(), -8.75 * mm, 1e-15);
+  EXPECT_NEAR(b.max.x(), 3.55 * mm, 1e-15);
+  EXPECT_NEAR(b.min.y(), -11.65 * mm, 1e-15);
+  EXPECT_NEAR(b.max.y(), 3.45 * mm, 1e-15);
+  EXPECT_LT(crop.total_area(), area);
+  EXPECT_THROW(rj::crop_to_rectangle(crop, rj::PlanRectangle{5 * mm, 0, 12.3 * mm, 5 * mm}),
+               std::invalid_argument); // reaches past x = 3.55 mm
+
+  // The job's --crop max: the lower 20 x 20 mm square, moved to the origin, all of it covered.
+  rj::SurfaceJob job;
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("rj_cut_" + std::to_string(::getpid()) + ".obj");
+  {
+    std::ofstream obj(file);
+    obj.precision(17);
+    for (const auto& v : m.vertices) obj << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+    for (const auto& t : m.triangles)
+      obj << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+  }
+  job.input = file;
+  job.scale = 1.0;
+  job.crop_max = true;
+  const rj::SurfaceResult r = rj::run_surface_job(job, [](const std::string&) {});
+  std::filesystem::remove(file);
+  ASSERT_TRUE(r.crop);
+  // Levelling tilts the surface a little, so the square is found within a cell of 20 mm.
+  EXPECT_NEAR(r.crop->length, 20 * mm, 2 * rj::coverage_cell(m));
+  EXPECT_NEAR(r.crop->width, 20 * mm, 2 * rj::coverage_cell(m));
+  const rj::Bounds c = r.mesh.bounds();
+  EXPECT_NEAR(c.min.x(), -c.max.x(), 1e-12);
+  EXPECT_NEAR(c.min.y(), -c.max.y(), 1e-12);
+  EXPECT_NEAR(r.covered.length, r.crop->length, 1e-9);
+  EXPECT_NEAR(r.covered.width, r.crop->width, 1e-9);
+  EXPECT_FALSE(rj::uncovered_point(r.mesh, {0, 0, r.crop->length, r.crop->width}, 0.1 * mm));
+  EXPECT_EQ(r.report["crop"]["max"], true);
+  EXPECT_NEAR(r.report["largest_rectangle"]["size_m"][0].get<double>(), r.crop->length, 1e-12);
+}

@@ -10,7 +10,7 @@ namespace {
 constexpr const char* tool = "rj-import";
 constexpr const char* synopsis =
     "rj-import INPUT -o OUTPUT [--units mm|cm|m | --scale F] [--shear-azimuth DEG]\n"
-    "                 [--crop LENGTH,WIDTH] [--sampling 0.5mm] [--report REPORT.json]\n"
+    "                 [--crop LENGTH,WIDTH|max] [--sampling 0.5mm] [--report REPORT.json]\n"
     "       rj-import --synthetic planar|sawtooth|sinusoid|fractal --size LENGTH,WIDTH\n"
     "                 --resolution H [kind options] -o OUTPUT [--report REPORT.json]\n"
     "Output format from the extension: .vtp .stl .ply .obj (also .off .gltf .glb .3mf).";
@@ -49,7 +49,9 @@ po::options_description options() {
       "shear-azimuth", po::value<std::string>(),
       "shear direction from the file's +x, "
       "counter-clockwise about the mean normal (default 0deg)")(
-      "crop", po::value<std::string>(), "keep a centred rectangle LENGTH,WIDTH (e.g. 100mm,50mm)")(
+      "crop", po::value<std::string>(),
+      "keep a centred rectangle LENGTH,WIDTH (lengths, e.g. 100mm,50mm), or 'max': the largest "
+      "axis-aligned rectangle the surface covers (x along the shear), moved to the origin")(
       "sampling", po::value<std::string>()->default_value("0.5mm"),
       "profile sampling interval")("azimuth-step", po::value<std::string>()->default_value("15deg"),
                                    "step between directional roughness azimuths")(
@@ -167,7 +169,12 @@ int body(int argc, char** argv) {
   job.sampling = positive(vm, "sampling", rj::Dimension::length);
   job.azimuth_step = positive(vm, "azimuth-step", rj::Dimension::angle);
   job.max_overhang_fraction = rj::cli::quantity(vm, "max-overhang", rj::Dimension::dimensionless);
-  if (vm.count("crop")) job.crop = pair_of_lengths(vm, "crop");
+  if (vm.count("crop")) {
+    if (vm["crop"].as<std::string>() == "max")
+      job.crop_max = true;
+    else
+      job.crop = pair_of_lengths(vm, "crop");
+  }
 
   const char* kind_options[] = {"size",       "resolution", "angle", "wavelength",
                                 "asymmetric", "amplitude",  "hurst", "rms"};
@@ -185,6 +192,12 @@ int body(int argc, char** argv) {
   const rj::SurfaceResult r =
       rj::run_surface_job(job, [](const std::string& w) { rj::cli::info(tool, "warning: " + w); });
   rj::cli::info(tool, measured(r.metrics));
+  std::ostringstream covers;
+  covers.precision(4);
+  covers << "largest covered rectangle " << r.covered.length * 1e3 << " x " << r.covered.width * 1e3
+         << " mm centred at (" << r.covered.centre_x * 1e3 << ", " << r.covered.centre_y * 1e3
+         << ") mm";
+  rj::cli::info(tool, covers.str());
   if (!job.output.empty()) rj::cli::info(tool, "wrote " + job.output.string());
   if (!job.report.empty()) rj::cli::info(tool, "wrote " + job.report.string());
   return 0;

@@ -59,7 +59,10 @@ po::options_description options() {
       "summary", po::value<std::string>(), "JSON summary of the genesis")(
       "joint", po::value<std::string>(),
       "joint surface (rj-import output, or any surface rj-import reads) to insert: its "
-      "footprint is centred on the specimen's and must cover it")(
+      "footprint is centred on the specimen's (or --joint-centre) and must cover it")(
+      "joint-centre", po::value<std::string>(),
+      "X,Y: the point of the joint surface (its own plan coordinates, lengths, e.g. 2mm,-4mm) "
+      "under the specimen's centre; default: the centre of the surface's bounding box")(
       "joint-offset", po::value<std::string>()->default_value("0"),
       "height of the joint's mean plane above the specimen's mid-height (length)")(
       "joint-bonded",
@@ -100,8 +103,8 @@ struct JointRequest {
 std::optional<JointRequest> joint_request(const po::variables_map& vm,
                                           const rj::SpecimenSpec& spec) {
   if (!vm.count("joint")) {
-    if (vm.count("joint-bonded") || !vm["joint-offset"].defaulted())
-      throw std::invalid_argument("--joint-offset and --joint-bonded need --joint");
+    if (vm.count("joint-bonded") || !vm["joint-offset"].defaulted() || vm.count("joint-centre"))
+      throw std::invalid_argument("--joint-offset, --joint-centre and --joint-bonded need --joint");
     return std::nullopt;
   }
   JointRequest j;
@@ -109,8 +112,21 @@ std::optional<JointRequest> joint_request(const po::variables_map& vm,
   j.surface = rj::load_surface(j.path);
   j.insertion.offset = rj::cli::quantity(vm, "joint-offset", rj::Dimension::length);
   j.insertion.bonded = vm.count("joint-bonded") > 0;
+  if (vm.count("joint-centre")) {
+    const std::vector<double> c =
+        rj::parse_quantity_list(vm["joint-centre"].as<std::string>(), rj::Dimension::length);
+    if (c.size() != 2) throw std::invalid_argument("--joint-centre: give X,Y");
+    j.insertion.centre = Eigen::Vector2d(c[0], c[1]);
+  }
   if (spec.shape != rj::SpecimenShape::box)
     throw std::invalid_argument("--joint needs --shape box (the shear box holds a box)");
+  // Before the genesis: the particle centres will lie at least rmin inside the box.
+  const rj::Bounds b = j.surface.bounds();
+  const Eigen::Vector2d at = j.insertion.centre.value_or(
+      Eigen::Vector2d(0.5 * (b.min.x() + b.max.x()), 0.5 * (b.min.y() + b.max.y())));
+  rj::require_coverage(
+      j.surface, {at.x(), at.y(), spec.size.x() - 2 * spec.rmin, spec.size.y() - 2 * spec.rmin},
+      0.5 * spec.rmin);
   return j;
 }
 
@@ -142,6 +158,9 @@ std::string summary_json(const rj::SpecimenSpec& spec, const rj::SpecimenReport&
   if (joint) {
     j["joint"] = joint->path;
     j["joint_offset_m"] = printed(joint->insertion.offset, 9);
+    if (joint->insertion.centre)
+      j["joint_centre_m"] = {printed(joint->insertion.centre->x(), 9),
+                             printed(joint->insertion.centre->y(), 9)};
     j["joint_bonded"] = joint->insertion.bonded;
     j["smooth_joints"] = jr.smooth_joints;
     j["bonded_smooth_joints"] = jr.bonded_joints;
@@ -165,7 +184,8 @@ int main(int argc, char** argv) {
     if (!rj::cli::parse(
             argc, argv, "rj-specimen",
             "rj-specimen --shape box|cylinder|disc --size ... --rmin R [--ratio 1.66] "
-            "--material M.ini [--seed S] [--joint SURFACE [--joint-offset DZ] [--joint-bonded]] "
+            "--material M.ini [--seed S] [--joint SURFACE [--joint-offset DZ] [--joint-centre X,Y] "
+            "[--joint-bonded]] "
             "-o SPECIMEN.vtp [--summary S.json]",
             opts, nullptr, vm))
       return 0;

@@ -8,6 +8,7 @@
 #include "detect/neighbor_pairs.hpp"
 #include "joint/joint_surface.hpp"
 #include "solve/neighbors.hpp"
+#include "surface/coverage.hpp"
 
 namespace rj {
 namespace {
@@ -53,21 +54,54 @@ uint64_t id_key(uint32_t a, uint32_t b) {
 
 } // namespace
 
+void require_coverage(const TriangleMesh& surface, const PlanRectangle& footprint, double spacing) {
+  const double cell = coverage_cell(surface);
+  const auto gap = uncovered_point(surface, footprint, std::min(cell, spacing));
+  if (!gap) return;
+  const PlanRectangle r = largest_covered_rectangle(surface, cell);
+  std::ostringstream msg;
+  msg.precision(4);
+  msg << "the joint surface does not cover the specimen: no surface at (" << gap->x() * 1e3 << ", "
+      << gap->y() * 1e3 << ") mm of the surface's coordinates, under the specimen centred at ("
+      << footprint.centre_x * 1e3 << ", " << footprint.centre_y * 1e3
+      << ") mm; the largest rectangle the surface covers is " << mm(r.length, r.width)
+      << " centred at (" << r.centre_x * 1e3 << ", " << r.centre_y * 1e3
+      << ") mm (rj-import --crop max cuts to it; --joint-centre places the specimen on it)";
+  throw std::invalid_argument(msg.str());
+}
+
 TriangleMesh place_surface(const TriangleMesh& surface, const Model& specimen, double offset,
-                           Vec3* translation) {
+                           Vec3* translation, const std::optional<Eigen::Vector2d>& centre) {
   if (surface.triangle_count() == 0)
     throw std::invalid_argument("the joint surface has no triangles");
   if (!std::isfinite(offset)) throw std::invalid_argument("the joint offset is not finite");
+  if (centre && !centre->allFinite())
+    throw std::invalid_argument("the joint's centre is not finite");
   const Extent e = specimen_extent(specimen);
   const Bounds b = surface.bounds();
-  const Vec3 shift(0.5 * (e.lo.x() + e.hi.x()) - 0.5 * (b.min.x() + b.max.x()),
-                   0.5 * (e.lo.y() + e.hi.y()) - 0.5 * (b.min.y() + b.max.y()),
+  const Eigen::Vector2d at =
+      centre ? *centre
+             : Eigen::Vector2d(0.5 * (b.min.x() + b.max.x()), 0.5 * (b.min.y() + b.max.y()));
+  const Vec3 shift(0.5 * (e.lo.x() + e.hi.x()) - at.x(), 0.5 * (e.lo.y() + e.hi.y()) - at.y(),
                    0.5 * (e.lo.z() + e.hi.z()) + offset - mean_height(surface));
   const Vec3 size = e.hi - e.lo, covers = b.extent();
   if (covers.x() < size.x() || covers.y() < size.y())
     throw std::invalid_argument("the joint surface (" + mm(covers.x(), covers.y()) +
                                 ") does not cover the specimen's footprint (" +
                                 mm(size.x(), size.y()) + ")");
+  // Scans have irregular outlines: every particle centre's plan position must have surface
+  // over it, in the surface's own coordinates.
+  const Particles& p = specimen.particles;
+  Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+  double rmin = INFINITY;
+  for (size_t k = 0; k < p.size(); ++k) {
+    lo = lo.cwiseMin(p.x[k]), hi = hi.cwiseMax(p.x[k]);
+    rmin = std::min(rmin, p.r[k]);
+  }
+  const PlanRectangle footprint{0.5 * (lo.x() + hi.x()) - shift.x(),
+                                0.5 * (lo.y() + hi.y()) - shift.y(), hi.x() - lo.x(),
+                                hi.y() - lo.y()};
+  require_coverage(surface, footprint, 0.5 * rmin);
   TriangleMesh placed = surface;
   for (Vec3& v : placed.vertices) v += shift;
   const double zlo = placed.bounds().min.z(), zhi = placed.bounds().max.z();
@@ -92,7 +126,7 @@ JointReport insert_joint(Model& m, const TriangleMesh& surface, const JointInser
 
   JointReport report;
   auto placed = std::make_shared<const JointSurface>(
-      place_surface(surface, m, spec.offset, &report.translation));
+      place_surface(surface, m, spec.offset, &report.translation, spec.centre));
   const JointSurface& js = *placed;
   report.mean_plane_z = mean_height(js.mesh);
 

@@ -115,20 +115,31 @@ Polygon clip(const Polygon& in, int axis, double sign, double limit) {
 } // namespace
 
 void crop_to_rectangle(TriangleMesh& mesh, double length, double width) {
+  crop_to_rectangle(mesh, PlanRectangle{0, 0, length, width});
+}
+
+void crop_to_rectangle(TriangleMesh& mesh, const PlanRectangle& r) {
+  const double length = r.length, width = r.width, cx = r.centre_x, cy = r.centre_y;
   if (!(length > 0) || !(width > 0))
     throw ParameterError("crop", "the crop's length and width must be positive");
-  const Eigen::Vector3d ext = mesh.bounds().extent();
+  const Bounds b = mesh.bounds();
+  const Eigen::Vector3d ext = b.extent();
   const double slack = 1e-9 * std::max(ext.x(), ext.y());
-  if (length > ext.x() + slack || width > ext.y() + slack) {
+  if (cx - length / 2 < b.min.x() - slack || cx + length / 2 > b.max.x() + slack ||
+      cy - width / 2 < b.min.y() - slack || cy + width / 2 > b.max.y() + slack) {
     std::ostringstream msg;
-    msg << "the crop " << length * 1e3 << " mm x " << width * 1e3
-        << " mm exceeds the conditioned surface's extent " << ext.x() * 1e3 << " mm x "
+    msg << "the crop " << length * 1e3 << " mm x " << width * 1e3 << " mm";
+    if (cx != 0 || cy != 0) msg << " centred at (" << cx * 1e3 << ", " << cy * 1e3 << ") mm";
+    msg << " exceeds the conditioned surface's extent " << ext.x() * 1e3 << " mm x "
         << ext.y() * 1e3 << " mm";
     throw ParameterError("crop", msg.str());
   }
+  // Cut in the rectangle's own frame, then put the pieces back where they were.
+  std::vector<Eigen::Vector3d> local = mesh.vertices;
+  for (Eigen::Vector3d& v : local) v -= Eigen::Vector3d(cx, cy, 0);
   TriangleMesh out;
   for (const auto& t : mesh.triangles) {
-    Polygon poly{mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]};
+    Polygon poly{local[t[0]], local[t[1]], local[t[2]]};
     bool inside = true;
     for (const auto& p : poly)
       inside = inside && std::abs(p.x()) <= length / 2 && std::abs(p.y()) <= width / 2;
@@ -144,6 +155,7 @@ void crop_to_rectangle(TriangleMesh& mesh, double length, double width) {
     for (uint32_t k = 1; k + 1 < poly.size(); ++k)
       out.triangles.push_back({base, base + k, base + k + 1});
   }
+  for (Eigen::Vector3d& v : out.vertices) v += Eigen::Vector3d(cx, cy, 0);
   weld_identical_vertices(out);
   repair_mesh(out); // drops the slivers left where a triangle only touched the rectangle
   if (out.triangles.empty()) throw ParameterError("crop", "the crop leaves no surface");

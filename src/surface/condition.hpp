@@ -1,10 +1,11 @@
 #pragma once
 // Conditioning: bring a scanned joint into the shear box's frame. The least-squares mean plane
 // becomes z = 0 with its normal along +z, the surface is centred on the origin in plan, the
-// shear direction becomes +x, and an optional crop keeps a centred rectangle.
+// shear direction becomes +x, and an optional crop keeps a rectangle.
 #include <Eigen/Core>
 #include <optional>
 
+#include "surface/coverage.hpp"
 #include "surface/mesh.hpp"
 
 namespace rj {
@@ -39,9 +40,11 @@ struct Leveling {
 // (the input's +y when +x is nearly normal to the plane); it becomes +x.
 Leveling level_surface(TriangleMesh& mesh, double shear_azimuth = 0);
 
-// Keeps the part of the surface inside the rectangle |x| <= length/2, |y| <= width/2, cutting
-// triangles exactly along its sides. Throws std::invalid_argument when the rectangle is not
-// positive or exceeds the surface's extent in plan.
+// Keeps the part of the surface inside the rectangle, cutting triangles exactly along its
+// sides; the surface stays where it was. Throws std::invalid_argument when the rectangle is not
+// positive or reaches beyond the surface's extent in plan.
+void crop_to_rectangle(TriangleMesh& mesh, const PlanRectangle& rectangle);
+// The rectangle |x| <= length/2, |y| <= width/2.
 void crop_to_rectangle(TriangleMesh& mesh, double length, double width);
 
 } // namespace rj

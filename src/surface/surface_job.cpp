@@ -106,7 +106,34 @@ SurfaceResult run_surface_job(const SurfaceJob& job, const Warn& warn) {
       << r.overhang.hidden_removed << " hidden triangles removed)";
     warn(s.str());
   }
-  if (job.crop) crop_to_rectangle(r.mesh, job.crop->first, job.crop->second);
+  if (job.crop && job.crop_max) throw ParameterError("crop", "give a size or max, not both");
+  if (job.crop) {
+    r.crop = PlanRectangle{0, 0, job.crop->first, job.crop->second};
+    crop_to_rectangle(r.mesh, *r.crop);
+  } else if (job.crop_max) {
+    // Cut to what the scan really covers, then bring that rectangle's centre to the origin,
+    // where rj-specimen puts the specimen's.
+    r.crop = largest_covered_rectangle(r.mesh, coverage_cell(r.mesh));
+    crop_to_rectangle(r.mesh, *r.crop);
+    const Eigen::Vector3d shift(-r.crop->centre_x, -r.crop->centre_y, 0);
+    for (Eigen::Vector3d& v : r.mesh.vertices) v += shift;
+    r.transform.offset += shift;
+  }
+  r.coverage_cell = coverage_cell(r.mesh);
+  r.covered = largest_covered_rectangle(r.mesh, r.coverage_cell);
+  if (job.crop) {
+    const PlanRectangle want{0, 0, job.crop->first, job.crop->second};
+    if (const auto gap = uncovered_point(r.mesh, want, r.coverage_cell)) {
+      std::ostringstream s;
+      s.precision(4);
+      s << "the crop is not fully covered: no surface at (" << gap->x() * 1e3 << ", "
+        << gap->y() * 1e3 << ") mm; the largest rectangle the surface covers is "
+        << r.covered.length * 1e3 << " x " << r.covered.width * 1e3 << " mm centred at ("
+        << r.covered.centre_x * 1e3 << ", " << r.covered.centre_y * 1e3
+        << ") mm (--crop max cuts to it)";
+      warn(s.str());
+    }
+  }
 
   const Eigen::Vector3d ext = r.mesh.bounds().extent();
   const double plan = std::max(ext.x(), ext.y());
@@ -180,6 +207,16 @@ nlohmann::json surface_report(const SurfaceJob& job, const SurfaceResult& r) {
         {"non_manifold_edges", r.defects.non_manifold_edges},
         {"holes", r.defects.holes},
         {"pieces", r.defects.pieces}}},
+      {"largest_rectangle",
+       {{"centre_m", {r.covered.centre_x, r.covered.centre_y}},
+        {"size_m", {r.covered.length, r.covered.width}},
+        {"cell_m", r.coverage_cell},
+        {"meaning", "the largest axis-aligned rectangle (x along the shear) the surface covers, "
+                    "in its own coordinates"}}},
+      {"crop", r.crop ? json{{"centre_m", {r.crop->centre_x, r.crop->centre_y}},
+                             {"size_m", {r.crop->length, r.crop->width}},
+                             {"max", job.crop_max}}
+                      : json()},
       {"overhang",
        {{"fraction", r.overhang.fraction},
         {"area_m2", r.overhang.area_m2},

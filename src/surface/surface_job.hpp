@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "surface/condition.hpp"
+#include "surface/coverage.hpp"
 #include "surface/directional.hpp"
 #include "surface/mesh.hpp"
 #include "surface/overhang.hpp"
@@ -40,8 +41,9 @@ struct SurfaceJob {
   std::optional<double> scale;            // metres per file unit; unset: millimetres, warned
   double shear_azimuth = 0;               // radians from the file's +x, about the mean normal
   std::optional<std::pair<double, double>> crop; // length (x) and width (y), metres
-  double sampling = 0.5e-3;                      // metres
-  double azimuth_step = 0.2617993877991494;      // 15°
+  bool crop_max = false;    // crop to the largest rectangle the surface covers, re-centred
+  double sampling = 0.5e-3; // metres
+  double azimuth_step = 0.2617993877991494; // 15°
   double max_overhang_fraction = 0.01;
   std::filesystem::path output; // format from the extension; empty: not written
   std::filesystem::path report; // JSON; empty: not written
@@ -54,7 +56,12 @@ struct SurfaceResult {
   MeshDefects defects;
   Overhang overhang;
   SurfaceMetrics metrics;
-  nlohmann::json report; // what the --report file holds
+  // The largest axis-aligned rectangle (x along the shear) the output surface covers, and the
+  // coverage grid's cell it was found on.
+  PlanRectangle covered;
+  double coverage_cell = 0;
+  std::optional<PlanRectangle> crop; // the rectangle cut, in the levelled frame before any shift
+  nlohmann::json report;             // what the --report file holds
 };
 
 using Warn = std::function<void(const std::string&)>;
