@@ -117,6 +117,30 @@ ChartSpec crack_curves_chart(const post::Analysis& a, const PostFigureOptions& o
   return spec;
 }
 
+ChartSpec contact_curves_chart(const post::Analysis& a, const PostFigureOptions& o) {
+  ChartSpec spec;
+  spec.title = "Contact-area ratio against shear displacement";
+  spec.x_title = "shear displacement (mm)";
+  spec.y_title = "share of the shared joint surface in contact";
+  spec.width = o.chart_width;
+  spec.height = o.chart_height;
+  spec.y_range = std::make_pair(0.0, 1.05);
+  spec.legend_corner = ChartSpec::Corner::bottom_left; // the share falls as the walls part
+  const std::vector<std::string> labels = run_labels(a);
+  for (size_t i = 0; i < a.runs.size(); ++i) {
+    ChartSeries s;
+    s.label = labels[i];
+    s.colour = run_colour(i);
+    for (const post::CurveSample& c : a.runs[i].curve) {
+      if (!std::isfinite(c.contact_area_ratio)) continue; // runs from before it was recorded
+      s.x.push_back(c.shear_displacement_m / kMm);
+      s.y.push_back(c.contact_area_ratio);
+    }
+    if (!s.x.empty()) spec.series.push_back(std::move(s));
+  }
+  return spec;
+}
+
 ChartSpec envelope_chart(const post::Analysis& a, const PostFigureOptions& o) {
   ChartSpec spec;
   spec.title = "Peak shear strength envelope";
@@ -293,6 +317,8 @@ std::vector<DrawnFigure> draw_post_figures(const post::Analysis& a, const PostFi
   chart(shear_curves_chart(a, o), "shear_curves", "shear_curves.png");
   chart(dilation_curves_chart(a, o), "dilation_curves", "dilation_curves.png");
   chart(crack_curves_chart(a, o), "crack_curves", "crack_curves.png");
+  if (const ChartSpec c = contact_curves_chart(a, o); !c.series.empty())
+    chart(c, "contact_curves", "contact_curves.png");
   const std::vector<std::string> labels = run_labels(a);
   for (size_t i = 0; i < a.runs.size(); ++i) {
     const post::Run& run = a.runs[i];

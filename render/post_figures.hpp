@@ -33,6 +33,8 @@ struct PostFigureOptions {
 // The chart specifications, in display units (mm, MPa), without drawing them.
 ChartSpec shear_curves_chart(const post::Analysis& analysis, const PostFigureOptions& options);
 ChartSpec dilation_curves_chart(const post::Analysis& analysis, const PostFigureOptions& options);
+// The contact-area ratio of each run against shear displacement (runs that recorded it).
+ChartSpec contact_curves_chart(const post::Analysis& a, const PostFigureOptions& o);
 ChartSpec crack_curves_chart(const post::Analysis& analysis, const PostFigureOptions& options);
 ChartSpec envelope_chart(const post::Analysis& analysis, const PostFigureOptions& options);
 

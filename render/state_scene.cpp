@@ -7,7 +7,10 @@
 #include <unordered_map>
 
 #include "contact/smooth_joint.hpp"
+#include "joint/contact_map.hpp"
 #include "joint/damage.hpp"
+#include "joint/joint_surface.hpp"
+#include "state/model_state.hpp"
 #include "state/state_arrays.hpp"
 
 namespace rj::render {
@@ -372,11 +375,35 @@ Scene joint_damage_scene(const vtk::PolyData& state, const StateColouring& colou
   return scene;
 }
 
+// "joint-contact": the joint surface's contact map (joint/contact_map.hpp), from the model the
+// state holds.
+Scene joint_contact_scene(const vtk::PolyData& state) {
+  const Model m = model_from_polydata(state, "the state");
+  if (!m.joint || m.joint->mesh.triangle_count() == 0)
+    throw std::runtime_error("no joint surface (field arrays joint_surface_vertices_m and "
+                             "joint_surface_triangles)");
+  const ContactMap map = joint_contact_map(m);
+  Scene scene;
+  scene.frame = particles_of(state).bounds();
+  Mesh mesh = to_mesh(m.joint->mesh);
+  mesh.colours.clear();
+  for (int8_t s : map.state) mesh.colours.push_back(joint_contact_colour(s));
+  scene.meshes.push_back(std::move(mesh));
+  scene.legend = {{"in contact", joint_contact_colour(1)},
+                  {"not in contact", joint_contact_colour(0)},
+                  {"not shared", joint_contact_colour(-1)}};
+  return scene;
+}
+
 } // namespace
+
+Rgb joint_contact_colour(int state) {
+  return state > 0 ? categorical(0) : state == 0 ? Rgb{215, 215, 215} : Rgb{245, 245, 245};
+}
 
 bool is_model_colouring(const std::string& by) {
   return by == "displacement" || by == "damage" || by == "cracks" || by == "joint-state" ||
-         by == "joint-damage";
+         by == "joint-damage" || by == "joint-contact";
 }
 
 Rgb crack_mode_colour(int mode) {
@@ -551,6 +578,7 @@ Scene state_scene(const vtk::PolyData& state, const StateColouring& colouring) {
   if (colouring.by == "cracks") return scaled(cracks_scene(state));
   if (colouring.by == "joint-state") return scaled(joint_state_scene(state));
   if (colouring.by == "joint-damage") return scaled(joint_damage_scene(state, colouring));
+  if (colouring.by == "joint-contact") return scaled(joint_contact_scene(state));
   const size_t n = state.point_count();
   StateGeometry g;
   g.has_particles = n > 0 && state.find_point_array(radius_name) != nullptr;

@@ -30,6 +30,8 @@ struct StateColouring {
   //                   (legend: bonded, sticking, sliding, open)
   //   "joint-damage"  the joint surface only, each triangle by its cracks per m2
   //                   (crack_counts; range from 0)
+  //   "joint-contact" the joint surface only, each triangle by its contact state
+  //                   (joint/contact_map; legend: in contact, not, not shared)
   // Those that hide the particles keep their extent as the scene's frame.
   std::string by = "side";
   // Value range for the colour map; the finite range of the values drawn when absent.
@@ -46,6 +48,8 @@ bool is_model_colouring(const std::string& by);
 // (0 open, 1 sticking, 2 sliding, 3 bonded), as drawn and shown in the legends.
 Rgb crack_mode_colour(int mode);
 Rgb joint_state_colour(int state);
+// The contact map's colours: 1 in contact, 0 not, -1 outside the part the box halves share.
+Rgb joint_contact_colour(int state);
 
 // The disc and cylinder sizes used for "joint-state": radius kJointDiscRadius x the smaller
 // particle radius, height kJointDiscThickness x that radius.

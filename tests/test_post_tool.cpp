@@ -159,7 +159,9 @@ TEST_F(PostTool, ReportCarriesFitsAndImages) {
     std::vector<std::string> f;
     std::stringstream ss(row);
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    ASSERT_EQ(f.size(), 18u) << row; // grasselli_shear_stress_pa empty: no rose, no sigma_t
+    // grasselli_shear_stress_pa empty (no rose, no sigma_t), peak_contact_area_ratio empty (the
+    // fixture's summaries have none)
+    ASSERT_EQ(f.size(), 19u) << row;
     const double sn = std::stod(f[2]), peak = std::stod(f[4]), barton = std::stod(f[14]);
     EXPECT_NEAR(barton, peak, 1e-6 * peak) << row;
     EXPECT_NEAR(std::stod(f[15]), rj::post::barton_shear_stress(sn, 12, kJcs, 30 * kDeg),

@@ -5,12 +5,13 @@
 
 #include <cmath>
 
-#include "state/model_state.hpp"
-#include "state/paraview_export.hpp"
+#include "joint/contact_map.hpp"
 #include "render/camera.hpp"
 #include "render/colormap.hpp"
 #include "render/scene_renderer.hpp"
 #include "render/state_scene.hpp"
+#include "state/model_state.hpp"
+#include "state/paraview_export.hpp"
 #include "test_render_joint_model.hpp"
 
 using namespace rj::render;
@@ -157,6 +158,36 @@ TEST(RenderModel, JointStatesStayVisibleEdgeOnInTheFrontView) {
   EXPECT_LT(hue_of(b, joint_state_colour(0)), 20) << int(b.r) << "," << int(b.g) << "," << int(b.b);
   EXPECT_GT(a.r + a.g + a.b, 100);
   EXPECT_EQ(d.at(rj::Vec3(grid_x(1), grid_y(0), 0.5e-3)), (Rgb{0, 0, 0}));
+}
+
+TEST(RenderModel, JointContactColoursEachTriangleByItsNearestJoint) {
+  // The joints over x > 0 open (the walls parted there), the others sticking: each triangle
+  // takes the state of the joint nearest its centroid, so those with centroids at x < 0 are in
+  // contact, half of the surface.
+  rj::Model m = rj::test::joint_model();
+  const rj::Particles& p = m.particles;
+  for (rj::SmoothJoint& j : m.smooth_joints) {
+    const bool parted = p.x[j.i].x() > 0;
+    j.state = parted ? rj::JointState::open : rj::JointState::sticking;
+    j.bonded = false;
+    j.normal_force = parted ? 0.0 : 10.0;
+    j.overlap = parted ? -1e-4 : 2e-8; // the walls apart, or pressed
+  }
+  const rj::TriangleMesh& mesh = m.joint->mesh;
+  auto centroid = [&](size_t t) -> rj::Vec3 {
+    return (mesh.corner(t, 0) + mesh.corner(t, 1) + mesh.corner(t, 2)) / 3.0;
+  };
+  const rj::ContactMap map = rj::joint_contact_map(m);
+  EXPECT_NEAR(map.ratio(), 0.5, 1e-12);
+  const Drawn d = draw(m, "joint-contact");
+  for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+    const int expected = centroid(t).x() < 0 ? 1 : 0;
+    EXPECT_EQ(map.state[t], expected) << t;
+    EXPECT_LE(colour_distance(d.at(centroid(t)), rj::render::joint_contact_colour(expected)), 4)
+        << t;
+  }
+  ASSERT_EQ(d.scene.legend.size(), 3u);
+  EXPECT_EQ(d.scene.legend[0].label, "in contact");
 }
 
 TEST(RenderModel, JointDamageMarksTheDamagedTriangle) {

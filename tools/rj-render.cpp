@@ -8,13 +8,13 @@
 
 #include "common/cli.hpp"
 #include "io/atomic_directory.hpp"
-#include "state/model_state.hpp"
-#include "state/paraview_export.hpp"
 #include "io/vtk_xml.hpp"
 #include "render/camera.hpp"
 #include "render/image.hpp"
 #include "render/scene_renderer.hpp"
 #include "render/state_scene.hpp"
+#include "state/model_state.hpp"
+#include "state/paraview_export.hpp"
 
 namespace {
 
@@ -190,7 +190,9 @@ int body(int argc, char** argv) {
       "numeric point array (for polygons: cell array, else the point array's mean); vector "
       "arrays by magnitude. For model states also 'displacement' (|displacement_m|), 'damage' "
       "(broken bonds per particle), 'cracks' (crack discs by mode), 'joint-state' (smooth "
-      "joints by state) and 'joint-damage' (the joint surface by cracks per m2)")(
+      "joints by state), 'joint-damage' (the joint surface by cracks per m2) and "
+      "'joint-contact' (the joint surface's triangles in contact, not, or outside the part the "
+      "box halves share)")(
       "damage-band", po::value<double>()->default_value(0.0),
       "joint-damage: cracks within this distance of the joint surface count, m (0: four mean "
       "particle radii)")(
@@ -210,12 +212,13 @@ int body(int argc, char** argv) {
   po::positional_options_description positional;
   positional.add("state", 1);
   po::variables_map vm;
-  if (!rj::cli::parse(argc, argv, kTool,
-                      "rj-render STATE.vtp -o IMAGE.png | RUN.pvd|RUN_DIR -o PNG_DIR "
-                      "[--view iso|top|front|section] "
-                      "[--color side|displacement|damage|cracks|joint-state|joint-damage|ARRAY] "
-                      "[--width 1600 --height 1000]",
-                      options, &positional, vm))
+  if (!rj::cli::parse(
+          argc, argv, kTool,
+          "rj-render STATE.vtp -o IMAGE.png | RUN.pvd|RUN_DIR -o PNG_DIR "
+          "[--view iso|top|front|section] "
+          "[--color side|displacement|damage|cracks|joint-state|joint-damage|joint-contact|ARRAY] "
+          "[--width 1600 --height 1000]",
+          options, &positional, vm))
     return 0;
 
   // Check every option before the (slow) read, so a typo costs nothing.

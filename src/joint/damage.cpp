@@ -4,6 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <unordered_map>
+
+#include "joint/joint_surface.hpp"
 #include "surface/locator.hpp"
 
 namespace rj {
@@ -37,6 +40,30 @@ std::vector<int64_t> crack_counts(const TriangleMesh& surface, const std::vector
     if (c.on_joint || distance <= band_m) ++counts[hit->triangle];
   }
   return counts;
+}
+
+WallCrackCounts wall_crack_counts(const Model& m, double band_m) {
+  if (!m.joint) throw std::invalid_argument("the model has no joint surface");
+  const Particles& p = m.particles;
+  std::unordered_map<uint32_t, size_t> index;
+  for (size_t k = 0; k < p.size(); ++k) index.emplace(p.id[k], k);
+  std::vector<Crack> lower, upper;
+  for (const Crack& c : m.cracks) {
+    const auto a = index.find(c.id_i), b = index.find(c.id_j);
+    if (a == index.end() || b == index.end()) continue;
+    const size_t i = a->second, j = b->second;
+    // Where the bond's contact point was at insertion: halfway across the gap between the two
+    // reference spheres.
+    const Vec3 d = p.x0[j] - p.x0[i];
+    const double len = d.norm();
+    const double at = len > 0 ? (p.r[i] + 0.5 * (len - p.r[i] - p.r[j])) / len : 0.5;
+    Crack placed = c;
+    placed.position = p.x0[i] + at * d;
+    if (p.side[i] < 0 || p.side[j] < 0) lower.push_back(placed);
+    if (p.side[i] > 0 || p.side[j] > 0) upper.push_back(placed);
+  }
+  const TriangleMesh& mesh = m.joint->mesh;
+  return {crack_counts(mesh, lower, band_m), crack_counts(mesh, upper, band_m)};
 }
 
 std::vector<double> damage_per_m2(const TriangleMesh& surface, const std::vector<int64_t>& counts) {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "contact/crack.hpp"
+#include "model/model.hpp"
 #include "surface/mesh.hpp"
 
 namespace rj {
@@ -21,5 +22,18 @@ std::vector<double> damage_per_m2(const TriangleMesh& surface, const std::vector
 // The band used when none is given: four times the mean particle radius (two diameters either
 // side of the surface); 1 mm without particles.
 double default_damage_band(const std::vector<double>& radii);
+
+// Damage on each wall's own surface. A crack belongs to the wall of its particles (side -1 the
+// lower, +1 the upper; a bonded smooth joint that broke, to both), and is placed where its bond
+// was when the joint was inserted: the contact point of its particles' reference positions
+// (Particles::x0). That is each wall's own frame, whatever the upper block's travel since and
+// wherever the broken grains went, so the cracks of the two walls are not mixed, and a
+// fragment carried along still marks the asperity it came from. Cracks whose particles are
+// gone count for neither wall.
+struct WallCrackCounts {
+  std::vector<int64_t> lower, upper; // per triangle of the model's joint surface
+};
+// Throws std::invalid_argument when the model has no joint or band_m is not positive.
+WallCrackCounts wall_crack_counts(const Model& m, double band_m);
 
 } // namespace rj

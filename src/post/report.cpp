@@ -301,6 +301,7 @@ json summary_json(const Analysis& a, const std::vector<Figure>& figures) {
          {"joint_area_m2", s.joint_area_m2},
          {"shear_displacement_m", s.shear_displacement_m},
          {"velocity_m_per_s", s.velocity_m_per_s},
+         {"peak_contact_area_ratio", finite_or_null(s.peak_contact_area_ratio)},
          {"curve_samples", r.curve.size()},
          {"final_state", r.final_state.empty() ? json() : json(r.final_state.string())}});
   }
@@ -409,7 +410,7 @@ std::string summary_csv(const Analysis& a) {
          "peak_shear_displacement_m,residual_shear_stress_pa,peak_dilation_angle_deg,"
          "cracks_tension,cracks_shear,cracks_on_joint,cracks_off_joint,"
          "mohr_coulomb_shear_stress_pa,patton_shear_stress_pa,barton_shear_stress_pa,"
-         "barton_z2_shear_stress_pa,grasselli_shear_stress_pa,run_dir\n";
+         "barton_z2_shear_stress_pa,grasselli_shear_stress_pa,peak_contact_area_ratio,run_dir\n";
   for (size_t i = 0; i < a.runs.size(); ++i) {
     const RunSummary& s = a.runs[i].summary;
     const double sn = a.run_points[i].normal_stress_pa;
@@ -422,7 +423,7 @@ std::string summary_csv(const Analysis& a) {
         << (a.barton ? exact(a.barton->shear_stress(sn)) : "") << ','
         << (a.barton_z2 ? exact(a.barton_z2->shear_stress(sn)) : "") << ','
         << (a.grasselli ? exact(a.grasselli->shear_stress(sn)) : "") << ','
-        << csv_field(a.runs[i].dir.string()) << '\n';
+        << exact(s.peak_contact_area_ratio) << ',' << csv_field(a.runs[i].dir.string()) << '\n';
   }
   return out.str();
 }
@@ -590,7 +591,8 @@ void html_runs_table(std::ostream& h, const Analysis& a) {
        "(MPa)</th><th>&delta;<sub>s</sub> at peak (mm)</th>"
        "<th>&tau;<sub>residual</sub> (MPa)</th><th>peak dilation angle (&deg;)</th>"
        "<th>Mohr-Coulomb (MPa)</th><th>Patton (MPa)</th><th>Barton fit (MPa)</th>"
-       "<th>Barton from Z2 (MPa)</th><th>Grasselli (MPa)</th><th>tension cracks</th>"
+       "<th>Barton from Z2 (MPa)</th><th>Grasselli (MPa)</th><th>contact-area ratio at "
+       "peak</th><th>tension cracks</th>"
        "<th>shear cracks</th>"
        "<th>cracks on joint</th><th>cracks off joint</th></tr>\n";
   for (size_t i = 0; i < a.runs.size(); ++i) {
@@ -610,7 +612,10 @@ void html_runs_table(std::ostream& h, const Analysis& a) {
       << (a.barton ? fixed(a.barton->shear_stress(sn) / mpa, 3) : "-") << "</td><td>"
       << (a.barton_z2 ? fixed(a.barton_z2->shear_stress(sn) / mpa, 3) : "-") << "</td><td>"
       << (a.grasselli ? fixed(a.grasselli->shear_stress(sn) / mpa, 3) : "-") << "</td><td>"
-      << value_span(k + "cracks_tension", double(s.cracks.tension), 0) << "</td><td>"
+      << (std::isfinite(s.peak_contact_area_ratio)
+              ? value_span(k + "peak_contact_area_ratio", s.peak_contact_area_ratio, 3)
+              : std::string("-"))
+      << "</td><td>" << value_span(k + "cracks_tension", double(s.cracks.tension), 0) << "</td><td>"
       << value_span(k + "cracks_shear", double(s.cracks.shear), 0) << "</td><td>"
       << value_span(k + "cracks_on_joint", double(s.cracks.on_joint), 0) << "</td><td>"
       << value_span(k + "cracks_off_joint", double(s.cracks.off_joint), 0) << "</td></tr>\n";
@@ -675,6 +680,7 @@ std::string report_html(const Analysis& a, const std::vector<Figure>& figures) {
   figures_of("shear_curves");
   figures_of("dilation_curves");
   figures_of("crack_curves");
+  figures_of("contact_curves");
 
   bool any_damage = false;
   for (const Figure& f : figures) any_damage = any_damage || f.kind == "damage";

@@ -33,10 +33,13 @@ std::vector<std::string> split(const std::string& line) {
   return fields;
 }
 
-// A CSV file as rows of fields after a header that must equal `columns`; blank lines skipped.
+// A CSV file as rows of fields after a header that must equal `columns`, or their first
+// N - optional_tail (files from before the last columns were added; the rows are as long as
+// the header); blank lines skipped.
 template <size_t N>
 std::vector<std::pair<size_t, std::vector<std::string>>>
-read_csv(const fs::path& file, const std::array<const char*, N>& columns) {
+read_csv(const fs::path& file, const std::array<const char*, N>& columns,
+         size_t optional_tail = 0) {
   if (!fs::is_regular_file(file)) throw std::runtime_error(file.string() + ": no such file");
   std::ifstream in(file);
   if (!in) throw std::runtime_error(file.string() + ": cannot open");
@@ -53,8 +56,9 @@ read_csv(const fs::path& file, const std::array<const char*, N>& columns) {
     if (!expected.empty()) expected += ',';
     expected += c;
   }
-  bool same = header.size() == N;
-  for (size_t i = 0; same && i < N; ++i) same = header[i] == columns[i];
+  const size_t width = header.size();
+  bool same = width <= N && width + optional_tail >= N;
+  for (size_t i = 0; same && i < width; ++i) same = header[i] == columns[i];
   if (!same)
     throw std::runtime_error(file.string() + ": header is '" + trim(line) + "', expected '" +
                              expected + "'");
@@ -63,10 +67,10 @@ read_csv(const fs::path& file, const std::array<const char*, N>& columns) {
     ++line_no;
     if (trim(line).empty()) continue;
     std::vector<std::string> fields = split(line);
-    if (fields.size() != N)
+    if (fields.size() != width)
       throw std::runtime_error(file.string() + ":" + std::to_string(line_no) + ": " +
                                std::to_string(fields.size()) + " fields, expected " +
-                               std::to_string(N));
+                               std::to_string(width));
     rows.emplace_back(line_no, std::move(fields));
   }
   return rows;
@@ -118,12 +122,13 @@ bool agrees(double a, double b) {
 
 std::vector<CurveSample> read_curve_csv(const fs::path& file) {
   std::vector<CurveSample> curve;
-  for (const auto& [line_no, f] : read_csv(file, kCurveColumns)) {
+  // Runs from before the contact-area ratio (run format 2) have 15 columns: NaN for it.
+  for (const auto& [line_no, f] : read_csv(file, kCurveColumns, 1)) {
     double v[kCurveColumns.size()];
     for (size_t i = 0; i < kCurveColumns.size(); ++i)
-      v[i] = number(file, line_no, kCurveColumns[i], f[i]);
+      v[i] = i < f.size() ? number(file, line_no, kCurveColumns[i], f[i]) : NAN;
     curve.push_back({v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10], v[11],
-                     v[12], v[13], v[14]});
+                     v[12], v[13], v[14], v[15]});
   }
   if (curve.empty()) throw std::runtime_error(file.string() + ": no data rows after the header");
   return curve;
@@ -156,6 +161,11 @@ RunSummary read_run_summary(const fs::path& file) {
   s.joint_area_m2 = finite(j, file, "joint_area_m2");
   s.shear_displacement_m = finite(j, file, "shear_displacement_m");
   s.velocity_m_per_s = finite(j, file, "velocity_m_per_s");
+  if (j.contains("peak_contact_area_ratio")) {
+    s.peak_contact_area_ratio = finite(j, file, "peak_contact_area_ratio");
+    if (!(s.peak_contact_area_ratio >= 0 && s.peak_contact_area_ratio <= 1))
+      throw std::runtime_error(file.string() + ": 'peak_contact_area_ratio' outside 0-1");
+  }
   if (j.contains("peak_normal_stress_pa")) {
     s.peak_normal_stress_pa = finite(j, file, "peak_normal_stress_pa");
     if (!(s.peak_normal_stress_pa > 0))

@@ -2,6 +2,7 @@
 // Reads what rj-shear writes: a run directory (curve.csv, summary.json, optional final.vtp) or a
 // series directory (series.csv and one run directory per normal stress). SI units throughout.
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -10,7 +11,7 @@
 namespace rj::post {
 
 // The columns of curve.csv, in file order.
-inline constexpr std::array<const char*, 15> kCurveColumns = {"time_s",
+inline constexpr std::array<const char*, 16> kCurveColumns = {"time_s",
                                                               "shear_displacement_m",
                                                               "normal_displacement_m",
                                                               "shear_stress_pa",
@@ -24,7 +25,8 @@ inline constexpr std::array<const char*, 15> kCurveColumns = {"time_s",
                                                               "joints_open",
                                                               "wall_shear_stress_pa",
                                                               "platen_normal_stress_pa",
-                                                              "gouge_particles"};
+                                                              "gouge_particles",
+                                                              "contact_area_ratio"};
 
 // The columns of series.csv, in file order.
 inline constexpr std::array<const char*, 10> kSeriesColumns = {
@@ -42,6 +44,7 @@ struct CurveSample {
   double cracks_tension = 0, cracks_shear = 0, cracks_on_joint = 0;
   double joints_bonded = 0, joints_sticking = 0, joints_sliding = 0, joints_open = 0;
   double wall_shear_stress_pa = 0, platen_normal_stress_pa = 0, gouge_particles = 0;
+  double contact_area_ratio = NAN; // NaN in runs from before it was recorded
 };
 
 struct CrackCounts {
@@ -64,6 +67,8 @@ struct RunSummary {
   // Optional (rj-shear writes it): the normal stress at the peak, which under constant normal
   // stiffness differs from the initial one. 0 when absent.
   double peak_normal_stress_pa = 0;
+  // Optional: the share of the shared joint surface in contact at the peak; NaN when absent.
+  double peak_contact_area_ratio = NAN;
 
   // The normal stress of the run's envelope point: at the peak when known, else the nominal.
   double envelope_normal_stress_pa() const {

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "joint/contact_map.hpp"
 #include "joint/joint_surface.hpp"
 #include "model/parameter_error.hpp"
 #include "solve/balance.hpp"
@@ -221,6 +222,7 @@ ShearRow read_shear_box(const Model& m, const ShearProgress& s) {
     r.joints_open += j.state == JointState::open;
   }
   for (uint8_t f : m.particles.flags) r.gouge_particles += (f & gouge) != 0;
+  r.contact_area_ratio = joint_contact_map(m).ratio();
   return r;
 }
 
@@ -376,6 +378,7 @@ ShearSummary summarize_shear(const std::vector<ShearRow>& rows, const DirectShea
   out.cracks_on_joint = last.cracks_on_joint;
   out.cracks_off_joint = last.cracks_tension + last.cracks_shear - last.cracks_on_joint;
   out.gouge_particles = last.gouge_particles;
+  out.peak_contact_area_ratio = rows[peak].contact_area_ratio;
   return out;
 }
 

@@ -48,6 +48,9 @@ struct ShearRow {
   int64_t gouge_particles = 0;       // particles freed of all their bonds
   int64_t cracks_tension = 0, cracks_shear = 0, cracks_on_joint = 0;
   int64_t joints_bonded = 0, joints_sticking = 0, joints_sliding = 0, joints_open = 0;
+  // Share of the joint surface shared by the two halves that is in contact
+  // (joint/contact_map.hpp), at the row's last step.
+  double contact_area_ratio = 0.0;
 };
 
 // Where a test stands: everything, besides the model, that decides what happens next, so a
@@ -116,7 +119,8 @@ struct ShearSummary {
   double peak_dilation_angle = 0.0;       // deg: steepest dn/ds slope
   double final_normal_displacement = 0.0; // m
   int64_t cracks_tension = 0, cracks_shear = 0, cracks_on_joint = 0, cracks_off_joint = 0;
-  int64_t gouge_particles = 0; // at the end
+  int64_t gouge_particles = 0;          // at the end
+  double peak_contact_area_ratio = 0.0; // at the peak's row
 };
 
 // The figures of a finished curve. The dilation slope is a least-squares fit over a window

@@ -21,7 +21,7 @@ namespace rj {
 const char* const shear_curve_header =
     "time_s,shear_displacement_m,normal_displacement_m,shear_stress_pa,normal_stress_pa,"
     "cracks_tension,cracks_shear,cracks_on_joint,joints_bonded,joints_sticking,joints_sliding,"
-    "joints_open,wall_shear_stress_pa,platen_normal_stress_pa,gouge_particles";
+    "joints_open,wall_shear_stress_pa,platen_normal_stress_pa,gouge_particles,contact_area_ratio";
 
 namespace {
 
@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-constexpr int run_format = 2; // 2: curve rows of 15 values
+constexpr int run_format = 3; // 2: curve rows of 15 values; 3: 16, the contact-area ratio
 
 json options_json(const ShearRunOptions& o, bool series) {
   const DirectShear& t = o.test;
@@ -108,11 +108,12 @@ std::vector<double> row_values(const ShearRow& r) {
           static_cast<double>(r.joints_open),
           r.wall_shear_stress,
           r.platen_normal_stress,
-          static_cast<double>(r.gouge_particles)};
+          static_cast<double>(r.gouge_particles),
+          r.contact_area_ratio};
 }
 
 ShearRow row_from(const std::vector<double>& v) {
-  if (v.size() != 15) throw std::runtime_error("a curve row needs 15 values");
+  if (v.size() != 16) throw std::runtime_error("a curve row needs 16 values");
   ShearRow r;
   r.time = v[0], r.shear_displacement = v[1], r.normal_displacement = v[2];
   r.shear_stress = v[3], r.normal_stress = v[4];
@@ -122,6 +123,7 @@ ShearRow row_from(const std::vector<double>& v) {
   r.joints_open = static_cast<int64_t>(v[11]);
   r.wall_shear_stress = v[12], r.platen_normal_stress = v[13];
   r.gouge_particles = static_cast<int64_t>(v[14]);
+  r.contact_area_ratio = v[15];
   return r;
 }
 
@@ -181,13 +183,14 @@ std::string curve_csv(const std::vector<ShearRow>& rows) {
   char line[512];
   for (const ShearRow& r : rows) {
     std::snprintf(line, sizeof line,
-                  "%.9g,%.9g,%.9g,%.9g,%.9g,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%.9g,%.9g,%ld\n", r.time,
-                  r.shear_displacement, r.normal_displacement, r.shear_stress, r.normal_stress,
-                  static_cast<long>(r.cracks_tension), static_cast<long>(r.cracks_shear),
-                  static_cast<long>(r.cracks_on_joint), static_cast<long>(r.joints_bonded),
-                  static_cast<long>(r.joints_sticking), static_cast<long>(r.joints_sliding),
-                  static_cast<long>(r.joints_open), r.wall_shear_stress, r.platen_normal_stress,
-                  static_cast<long>(r.gouge_particles));
+                  "%.9g,%.9g,%.9g,%.9g,%.9g,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%.9g,%.9g,%ld,%.6f\n",
+                  r.time, r.shear_displacement, r.normal_displacement, r.shear_stress,
+                  r.normal_stress, static_cast<long>(r.cracks_tension),
+                  static_cast<long>(r.cracks_shear), static_cast<long>(r.cracks_on_joint),
+                  static_cast<long>(r.joints_bonded), static_cast<long>(r.joints_sticking),
+                  static_cast<long>(r.joints_sliding), static_cast<long>(r.joints_open),
+                  r.wall_shear_stress, r.platen_normal_stress, static_cast<long>(r.gouge_particles),
+                  r.contact_area_ratio);
     out += line;
   }
   return out;
@@ -226,6 +229,7 @@ json summary_json(const ShearSummary& s, const ShearRunOptions& o, const ShearPr
               {"on_joint", s.cracks_on_joint},
               {"off_joint", s.cracks_off_joint}}},
             {"gouge_particles", s.gouge_particles},
+            {"peak_contact_area_ratio", s.peak_contact_area_ratio},
             {"specimen", fs::absolute(o.specimen).string()},
             {"joint_area_m2", joint_area},
             {"box_length_m", p.lower_length},
@@ -256,6 +260,7 @@ ShearSummary summary_from(const json& j, const fs::path& file) {
     s.cracks_on_joint = c.at("on_joint").get<int64_t>();
     s.cracks_off_joint = c.at("off_joint").get<int64_t>();
     s.gouge_particles = j.value("gouge_particles", int64_t{0}); // absent before run format 2
+    s.peak_contact_area_ratio = j.value("peak_contact_area_ratio", 0.0); // before format 3
     return s;
   } catch (const std::exception& e) {
     throw std::runtime_error(file.string() + ": corrupt summary (" + e.what() + ")");

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "joint/contact_map.hpp"
 #include "joint/damage.hpp"
 #include "joint/joint_surface.hpp"
 #include "state/state_arrays.hpp"
@@ -261,6 +262,7 @@ vtk::PolyData surface_polydata(const Model& m, double damage_band_m) {
     d.cell_data.push_back({"damage_per_m2", 1, std::vector<double>{}});
     d.cell_data.push_back({"crack_count", 1, std::vector<int64_t>{}});
     d.cell_data.push_back({"area_m2", 1, std::vector<double>{}});
+    d.cell_data.push_back({"contact", 1, std::vector<int32_t>{}});
     return d;
   }
   const TriangleMesh& mesh = m.joint->mesh;
@@ -276,6 +278,10 @@ vtk::PolyData surface_polydata(const Model& m, double damage_band_m) {
   d.cell_data.push_back({"damage_per_m2", 1, damage_per_m2(mesh, counts)});
   d.cell_data.push_back({"crack_count", 1, counts});
   d.cell_data.push_back({"area_m2", 1, area});
+  // The contact map: 1 in contact, 0 not, -1 outside the part the two halves share.
+  const ContactMap contact = joint_contact_map(m);
+  d.cell_data.push_back(
+      {"contact", 1, std::vector<int32_t>(contact.state.begin(), contact.state.end())});
   return d;
 }
 
