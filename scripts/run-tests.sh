@@ -19,7 +19,7 @@ if ! $sanitize; then
 else
   bash scripts/install-deps.sh
   cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRJ_SANITIZE=ON
-  cmake --build build-sanitize -j"$(nproc)"
+  cmake --build build-sanitize -j"$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)"
   timeout=3600
   cd build-sanitize
   # Leaks are reported too; a UBSan finding aborts (-fno-sanitize-recover) with its stack.
@@ -30,4 +30,6 @@ else
   # OSMesa keeps the framebuffers it allocates; nothing of ours is suppressed.
   export LSAN_OPTIONS=suppressions=$PWD/../tests/sanitizer/lsan.supp
 fi
-ctest --output-on-failure -j"$(nproc)" --timeout "$timeout" "$@"
+# (GNU nproc reports OMP_NUM_THREADS when it is set: the cores are counted without it, so an
+# OMP_NUM_THREADS=1 in the caller's environment does not make the suite serial.)
+ctest --output-on-failure -j"$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)" --timeout "$timeout" "$@"
