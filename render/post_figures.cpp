@@ -307,6 +307,97 @@ Image damage_map(const fs::path& state_file, const PostFigureOptions& o, std::st
   throw std::runtime_error(state_file.string() + ": no colouring can draw it (" + errors + ")");
 }
 
+std::vector<WallDamageMoment> wall_damage_moments(const post::Run& run) {
+  std::vector<fs::path> frames;
+  const fs::path dir = run.dir / "frames";
+  if (fs::is_directory(dir))
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("frame_", 0) == 0 && e.path().extension() == ".vtp" &&
+          name.find('.') == name.size() - 4) // not a companion (frame_0001.bonds.vtp)
+        frames.push_back(e.path());
+    }
+  std::sort(frames.begin(), frames.end());
+  std::vector<WallDamageMoment> out;
+  if (run.curve.empty()) return out;
+  const double end = run.curve.back().shear_displacement_m;
+  if (frames.size() >= 2) {
+    // Frame f is written at curve row round(f (rows - 1) / F) (run/shear_run.cpp).
+    const double rows = static_cast<double>(run.curve.size()), last = frames.size() - 1.0;
+    auto displacement = [&](size_t f) {
+      const auto row = static_cast<size_t>(std::lround(static_cast<double>(f) * (rows - 1) / last));
+      return run.curve[std::min(row, run.curve.size() - 1)].shear_displacement_m;
+    };
+    auto nearest = [&](double target) {
+      size_t best = 0;
+      for (size_t f = 1; f < frames.size(); ++f)
+        if (std::abs(displacement(f) - target) < std::abs(displacement(best) - target)) best = f;
+      return best;
+    };
+    const double peak = run.summary.peak_shear_displacement_m;
+    const size_t at_peak = nearest(peak), after = nearest(0.5 * (peak + end));
+    out.push_back({"at the peak", frames[at_peak], displacement(at_peak)});
+    if (after != at_peak && after + 1 < frames.size())
+      out.push_back({"after the peak", frames[after], displacement(after)});
+  }
+  if (!run.final_state.empty()) out.push_back({"at the end", run.final_state, end});
+  return out;
+}
+
+namespace {
+
+// Each wall's own surface at each moment, on one colour range per wall (the end's, where the
+// damage is largest), seen from above. States that are not model states with a joint give
+// no map (a warning says so).
+void draw_wall_damage(const post::Run& run, size_t index, const std::string& label,
+                      const PostFigureOptions& o, std::vector<DrawnFigure>& figures,
+                      const std::function<void(const std::string&)>& warn) {
+  const std::vector<WallDamageMoment> moments = wall_damage_moments(run);
+  if (moments.size() < 2) return; // the end alone is the damage map above
+  for (const char* wall : {"lower", "upper"}) {
+    StateColouring colouring{std::string(wall) + "-wall-damage", std::nullopt};
+    std::vector<Scene> scenes;
+    try {
+      for (const WallDamageMoment& mo : moments)
+        scenes.push_back(state_scene(vtk::read_vtp(mo.state), colouring));
+    } catch (const std::exception& e) {
+      if (warn) warn(run.name + ": no wall damage maps (" + e.what() + ")");
+      return;
+    }
+    double hi = 0;
+    for (const Scene& s : scenes)
+      if (s.colour_bar) hi = std::max(hi, s.colour_bar->max);
+    for (size_t k = 0; k < moments.size(); ++k) {
+      if (hi > 0) {
+        colouring.range = std::make_pair(0.0, hi);
+        scenes[k] = state_scene(vtk::read_vtp(moments[k].state), colouring);
+      }
+      Scene& scene = scenes[k];
+      scene.background = {255, 255, 255};
+      scene.scale_bar = true;
+      const Camera camera =
+          camera_for(View::top, scene.bounds(), static_cast<double>(o.map_width) / o.map_height,
+                     0.05, right_strip_reserve(scene));
+      char at[64];
+      std::snprintf(at, sizeof at, "%.3g mm", moments[k].shear_displacement_m / kMm);
+      std::string moment = moments[k].moment;
+      std::replace(moment.begin(), moment.end(), ' ', '_');
+      figures.push_back(
+          {{"wall_damage",
+            "wall_damage_" + std::to_string(index + 1) + "_" + file_stem(run.name) + "_" + wall +
+                "_" + moment + ".png",
+            std::string(wall == std::string("lower") ? "Lower" : "Upper") + " wall of " + run.name +
+                " (" + label + ") " + moments[k].moment + ", " + at + " of shear (peak at " +
+                number_label(run.summary.peak_shear_displacement_m / kMm) +
+                " mm): cracks per m2 on its own surface",
+            run.name},
+           render_scene(scene, camera, o.map_width, o.map_height)});
+    }
+  }
+}
+
+} // namespace
+
 std::vector<DrawnFigure> draw_post_figures(const post::Analysis& a, const PostFigureOptions& o,
                                            const std::function<void(const std::string&)>& warn) {
   std::vector<DrawnFigure> figures;
@@ -330,6 +421,8 @@ std::vector<DrawnFigure> draw_post_figures(const post::Analysis& a, const PostFi
           "Final state of " + run.name + " (" + labels[i] + "), coloured by " + used, run.name},
          std::move(image)});
   }
+  for (size_t i = 0; i < a.runs.size(); ++i)
+    draw_wall_damage(a.runs[i], i, labels[i], o, figures, warn);
   return figures;
 }
 

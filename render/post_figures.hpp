@@ -48,6 +48,15 @@ std::vector<std::string> run_labels(const post::Analysis& analysis);
 Image damage_map(const std::filesystem::path& state, const PostFigureOptions& options,
                  std::string& used, const std::function<void(const std::string&)>& warn = {});
 
+// The states a run's wall damage maps are drawn from: the frame nearest the peak, the one
+// nearest halfway from the peak to the end (when it is another), and final.vtp.
+struct WallDamageMoment {
+  std::string moment; // "at the peak", "after the peak", "at the end"
+  std::filesystem::path state;
+  double shear_displacement_m = 0;
+};
+std::vector<WallDamageMoment> wall_damage_moments(const post::Run& run);
+
 struct DrawnFigure {
   post::Figure figure;
   Image image;

@@ -375,6 +375,30 @@ Scene joint_damage_scene(const vtk::PolyData& state, const StateColouring& colou
   return scene;
 }
 
+// "lower-wall-damage", "upper-wall-damage": each wall's own surface by the cracks of its
+// particles per m2, placed where their bonds were at insertion (joint/damage.hpp).
+Scene wall_damage_scene(const vtk::PolyData& state, const StateColouring& colouring, bool upper) {
+  const Model m = model_from_polydata(state, "the state");
+  if (!m.joint || m.joint->mesh.triangle_count() == 0)
+    throw std::runtime_error("no joint surface (field arrays joint_surface_vertices_m and "
+                             "joint_surface_triangles)");
+  const double band =
+      colouring.damage_band_m > 0.0 ? colouring.damage_band_m : default_damage_band(m.particles.r);
+  const WallCrackCounts counts = wall_crack_counts(m, band);
+  const std::vector<double> damage =
+      damage_per_m2(m.joint->mesh, upper ? counts.upper : counts.lower);
+  Scene scene;
+  scene.frame = particles_of(state).bounds();
+  ColourBar bar;
+  bar.title = upper ? "upper wall cracks/m2" : "lower wall cracks/m2";
+  std::tie(bar.min, bar.max) = range_from_zero(colouring, damage);
+  Mesh mesh = to_mesh(m.joint->mesh);
+  mesh.colours = map_values(damage, bar.map, bar.min, bar.max);
+  scene.meshes.push_back(std::move(mesh));
+  scene.colour_bar = bar;
+  return scene;
+}
+
 // "joint-contact": the joint surface's contact map (joint/contact_map.hpp), from the model the
 // state holds.
 Scene joint_contact_scene(const vtk::PolyData& state) {
@@ -403,7 +427,8 @@ Rgb joint_contact_colour(int state) {
 
 bool is_model_colouring(const std::string& by) {
   return by == "displacement" || by == "damage" || by == "cracks" || by == "joint-state" ||
-         by == "joint-damage" || by == "joint-contact";
+         by == "joint-damage" || by == "joint-contact" || by == "lower-wall-damage" ||
+         by == "upper-wall-damage";
 }
 
 Rgb crack_mode_colour(int mode) {
@@ -579,6 +604,9 @@ Scene state_scene(const vtk::PolyData& state, const StateColouring& colouring) {
   if (colouring.by == "joint-state") return scaled(joint_state_scene(state));
   if (colouring.by == "joint-damage") return scaled(joint_damage_scene(state, colouring));
   if (colouring.by == "joint-contact") return scaled(joint_contact_scene(state));
+  if (colouring.by == "lower-wall-damage")
+    return scaled(wall_damage_scene(state, colouring, false));
+  if (colouring.by == "upper-wall-damage") return scaled(wall_damage_scene(state, colouring, true));
   const size_t n = state.point_count();
   StateGeometry g;
   g.has_particles = n > 0 && state.find_point_array(radius_name) != nullptr;

@@ -30,6 +30,8 @@ struct StateColouring {
   //                   (legend: bonded, sticking, sliding, open)
   //   "joint-damage"  the joint surface only, each triangle by its cracks per m2
   //                   (crack_counts; range from 0)
+  //   "lower-wall-damage", "upper-wall-damage"  one wall's own surface by the cracks of its
+  //                   particles per m2, at their bonds' places at insertion (joint/damage.hpp)
   //   "joint-contact" the joint surface only, each triangle by its contact state
   //                   (joint/contact_map; legend: in contact, not, not shared)
   // Those that hide the particles keep their extent as the scene's frame.

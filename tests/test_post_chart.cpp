@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <unistd.h>
 
@@ -18,6 +19,7 @@
 #include "render/colormap.hpp"
 #include "render/post_figures.hpp"
 #include "state/model_state.hpp"
+#include "test_render_joint_model.hpp"
 
 using namespace rj::render;
 namespace fs = std::filesystem;
@@ -294,4 +296,85 @@ TEST(PostChart, EnsembleEnvelopeDrawsMeansWithErrorBars) {
     const auto [gx, gy] = c.to_pixel(x, mean + 2 * d / 1e6);
     EXPECT_TRUE(colour_near(c.image, gx, gy, grey, 1)) << "seed point " << i;
   }
+}
+
+// A run whose frames hold the jointed model of test_render_joint_model.hpp: at the start no
+// crack; halfway (2 mm, the upper block moved on by 4 mm) a crack in the upper wall, of the bond
+// that was over (2, 1) mm; at the end also one in the lower wall, over (-4, -3) mm.
+TEST(PostChart, WallDamageMapsFollowEachWallOverTheTest) {
+  const fs::path dir = fs::temp_directory_path() / ("rj_post_walls_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "frames");
+  rj::Model m = rj::test::joint_model();
+  for (rj::ParallelBond& b : m.bonds) b.broken = rj::CrackMode::none;
+  m.particles.x0 = m.particles.x;
+  auto crack = [&](uint32_t a, uint32_t b) {
+    rj::Crack c =
+        rj::test::crack_at(0.5 * (m.particles.x[a] + m.particles.x[b]), rj::CrackMode::tension);
+    c.id_i = m.particles.id[a];
+    c.id_j = m.particles.id[b];
+    return c;
+  };
+  using rj::test::particle_at;
+  rj::save_model(dir / "frames" / "frame_0000.vtp", m);
+  for (size_t k = 0; k < m.particles.size(); ++k)
+    if (m.particles.side[k] > 0) m.particles.x[k] += rj::Vec3(4e-3, 0, 0);
+  m.cracks.push_back(crack(particle_at(3, 2, 1), particle_at(4, 2, 1)));
+  rj::save_model(dir / "frames" / "frame_0001.vtp", m);
+  m.cracks.push_back(crack(particle_at(0, 0, 0), particle_at(1, 0, 0)));
+  rj::save_model(dir / "frames" / "frame_0002.vtp", m);
+  rj::save_model(dir / "final.vtp", m);
+
+  std::vector<rj::post::Run> runs(2);
+  for (int i = 0; i < 2; ++i) {
+    runs[i].name = "r" + std::to_string(i);
+    runs[i].dir = dir;
+    runs[i].summary.normal_stress_pa = 1e6 * (i + 1);
+    runs[i].summary.peak_shear_stress_pa = 0.8e6 * (i + 1);
+    runs[i].summary.peak_shear_displacement_m = 0.1e-3;
+    for (double ds : {0.0, 2e-3, 4e-3})
+      runs[i].curve.push_back({ds / 1e-3, ds, 0, 0.5e6, 1e6 * (i + 1)});
+  }
+  runs[0].final_state = dir / "final.vtp";
+  const std::vector<rj::render::WallDamageMoment> moments = wall_damage_moments(runs[0]);
+  ASSERT_EQ(moments.size(), 3u);
+  EXPECT_EQ(moments[0].state.filename(), "frame_0000.vtp"); // nearest the peak at 0.1 mm
+  EXPECT_EQ(moments[1].state.filename(), "frame_0001.vtp"); // nearest 2.05 mm
+  EXPECT_DOUBLE_EQ(moments[1].shear_displacement_m, 2e-3);
+  EXPECT_EQ(moments[2].moment, "at the end");
+
+  const rj::post::Analysis a = rj::post::analyse(runs, {});
+  PostFigureOptions o;
+  const std::vector<DrawnFigure> drawn = draw_post_figures(a, o, {});
+  fs::remove_all(dir);
+  std::map<std::string, const Image*> maps;
+  for (const DrawnFigure& f : drawn)
+    if (f.figure.kind == "wall_damage" && f.figure.run == "r0") maps[f.figure.file] = &f.image;
+  ASSERT_EQ(maps.size(), 6u);
+  // Where the hottest colour lies, as a share of the surface's extent across the image (the
+  // surface spans x from -6 to 6 mm; the part left of the colour bar).
+  const Colormap map = Colormap::sequential();
+  auto hot_at = [&](const std::string& file) {
+    const Image& im = *maps.at(file);
+    const int x_end = static_cast<int>(im.width * (1 - kColourBarReserve));
+    int left = im.width, right = -1;
+    long hot = 0;
+    double sum = 0;
+    for (int y = 0; y < im.height; ++y)
+      for (int x = 0; x < x_end; ++x) {
+        const Rgb p = im.at(x, y);
+        if (near_colour(p, map.at(0.0), 12) || near_colour(p, map.at(1.0), 12))
+          left = std::min(left, x), right = std::max(right, x);
+        if (near_colour(p, map.at(1.0), 12)) ++hot, sum += x;
+      }
+    return hot ? (sum / hot - left) / std::max(1, right - left) : -1.0;
+  };
+  const std::string s = "wall_damage_1_r0_";
+  EXPECT_LT(hot_at(s + "upper_at_the_peak.png"), 0); // nothing yet
+  EXPECT_LT(hot_at(s + "lower_after_the_peak.png"), 0);
+  // The upper wall's crack sits over (2, 1) mm, 8/12 across, where its bond was, not at 6 mm
+  // where it broke after the block had moved on; the lower one's over (-4, -3) mm, 2/12.
+  EXPECT_NEAR(hot_at(s + "upper_after_the_peak.png"), 8.0 / 12, 0.12);
+  EXPECT_NEAR(hot_at(s + "upper_at_the_end.png"), 8.0 / 12, 0.12);
+  EXPECT_NEAR(hot_at(s + "lower_at_the_end.png"), 2.0 / 12, 0.12);
 }

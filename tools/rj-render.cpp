@@ -190,7 +190,9 @@ int body(int argc, char** argv) {
       "numeric point array (for polygons: cell array, else the point array's mean); vector "
       "arrays by magnitude. For model states also 'displacement' (|displacement_m|), 'damage' "
       "(broken bonds per particle), 'cracks' (crack discs by mode), 'joint-state' (smooth "
-      "joints by state), 'joint-damage' (the joint surface by cracks per m2) and "
+      "joints by state), 'joint-damage' (the joint surface by cracks per m2), "
+      "'lower-wall-damage' and 'upper-wall-damage' (one wall's own surface by its cracks per m2, "
+      "each crack where its bond was before the shear) and "
       "'joint-contact' (the joint surface's triangles in contact, not, or outside the part the "
       "box halves share)")(
       "damage-band", po::value<double>()->default_value(0.0),
@@ -216,7 +218,7 @@ int body(int argc, char** argv) {
           argc, argv, kTool,
           "rj-render STATE.vtp -o IMAGE.png | RUN.pvd|RUN_DIR -o PNG_DIR "
           "[--view iso|top|front|section] "
-          "[--color side|displacement|damage|cracks|joint-state|joint-damage|joint-contact|ARRAY] "
+          "[--color side|displacement|damage|cracks|joint-state|joint-damage|joint-contact|lower-wall-damage|upper-wall-damage|ARRAY] "
           "[--width 1600 --height 1000]",
           options, &positional, vm))
     return 0;

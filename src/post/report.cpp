@@ -689,6 +689,16 @@ std::string report_html(const Analysis& a, const std::vector<Figure>& figures) {
     figures_of("damage");
     h << "</div>\n";
   }
+  bool any_wall = false;
+  for (const Figure& f : figures) any_wall = any_wall || f.kind == "wall_damage";
+  if (any_wall) {
+    h << "<h2>Damage on each wall at the peak, after it and at the end</h2>\n<p>Each wall's "
+         "own surface, its cracks where their bonds were before the shear (the upper wall's "
+         "do not move with the block), one colour range per wall and run.</p>\n"
+         "<div class=\"damage\">\n";
+    figures_of("wall_damage");
+    h << "</div>\n";
+  }
   h << "</body>\n</html>\n";
   return h.str();
 }
