@@ -15,6 +15,8 @@
 #include "io/vtk_xml.hpp"
 #include "render/colormap.hpp"
 #include "render/image.hpp"
+#include "state/model_state.hpp"
+#include "test_render_joint_model.hpp"
 
 namespace fs = std::filesystem;
 using namespace rj::render;
@@ -194,6 +196,71 @@ TEST_F(RenderTool, SectionShowsFlatCutDiscs) {
   // Between four discs (1.41 mm from their centres) the section has a hole.
   EXPECT_EQ(pixel(0.0, -4e-3), (Rgb{0, 0, 0}));
   EXPECT_EQ(pixel(2e-3, 2e-3), (Rgb{0, 0, 0}));
+}
+
+TEST_F(RenderTool, WallDamageSequenceChangesWhereTheDamageGrows) {
+  // The jointed model of test_render_joint_model.hpp over three frames: no crack; a crack in
+  // the upper wall (its bond over (2, 1) mm) after the block moved 4 mm; then one in the lower
+  // wall too. Drawn by upper-wall-damage on one camera and colour range, the second frame
+  // differs from the first only around (2, 1) mm, and the third is the second again.
+  const fs::path run = dir / "walls";
+  fs::create_directories(run);
+  rj::Model m = rj::test::joint_model();
+  for (rj::ParallelBond& b : m.bonds) b.broken = rj::CrackMode::none;
+  m.particles.x0 = m.particles.x;
+  auto crack = [&](uint32_t a, uint32_t b) {
+    rj::Crack c =
+        rj::test::crack_at(0.5 * (m.particles.x[a] + m.particles.x[b]), rj::CrackMode::tension);
+    c.id_i = m.particles.id[a];
+    c.id_j = m.particles.id[b];
+    return c;
+  };
+  using rj::test::particle_at;
+  rj::save_model(run / "frame_0000.vtp", m);
+  for (size_t k = 0; k < m.particles.size(); ++k)
+    if (m.particles.side[k] > 0) m.particles.x[k] += rj::Vec3(4e-3, 0, 0);
+  m.cracks.push_back(crack(particle_at(3, 2, 1), particle_at(4, 2, 1)));
+  rj::save_model(run / "frame_0001.vtp", m);
+  m.cracks.push_back(crack(particle_at(0, 0, 0), particle_at(1, 0, 0)));
+  rj::save_model(run / "frame_0002.vtp", m);
+  rj::vtk::write_pvd(run / "frames.pvd",
+                     {{0.0, "frame_0000.vtp"}, {1.0, "frame_0001.vtp"}, {2.0, "frame_0002.vtp"}});
+  const fs::path out = dir / "png";
+  const ToolRun r = run_tool(run.string() + " -o " + out.string() +
+                                 " --view top --color upper-wall-damage --width 600 --height 400",
+                             dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Image a = read_png(out / "frame_0000.png"), b = read_png(out / "frame_0001.png"),
+              c = read_png(out / "frame_0002.png");
+  // The pixels that changed, left of the colour bar: their box must be one triangle's size
+  // (the surface is 12 mm across in about 480 pixels: a triangle of 4 mm is 160 pixels).
+  int x0 = a.width, x1 = -1, y0 = a.height, y1 = -1, changed = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < static_cast<int>(0.8 * a.width); ++x) {
+      if (a.at(x, y) == b.at(x, y)) continue;
+      ++changed;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+  ASSERT_GT(changed, 1000);
+  EXPECT_LT(x1 - x0, 0.4 * a.width);
+  EXPECT_LT(y1 - y0, 0.5 * a.height);
+  // The triangle under (2, 1) mm changed colour: the one with corners (-2, 0), (2, 0), (2, 4)
+  // mm, its box centred at (0, 2) mm of the surface's -6..6 by -4..4 mm. Binned where it
+  // broke, at (6, 1) mm, the crack would have coloured the one centred at (4, 2) mm. The
+  // surface's extent is found in frame 0, where all of it has the colour map's low end.
+  const Colormap map = Colormap::sequential();
+  int sx0 = a.width, sx1 = -1, sy0 = a.height, sy1 = -1;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < static_cast<int>(0.8 * a.width); ++x)
+      if (colour_distance(a.at(x, y), map.at(0.0)) <= 12)
+        sx0 = std::min(sx0, x), sx1 = std::max(sx1, x), sy0 = std::min(sy0, y),
+        sy1 = std::max(sy1, y);
+  const double u = (0.5 * (x0 + x1) - sx0) / (sx1 - sx0), v = (0.5 * (y0 + y1) - sy0) / (sy1 - sy0);
+  EXPECT_NEAR(u, 6.0 / 12, 0.05);    // x = 0 mm (4 mm would be 10/12)
+  EXPECT_NEAR(v, 1 - 6.0 / 8, 0.05); // y = 2 mm, the image's y running down
+  // The lower wall's crack leaves the upper wall's map as it was.
+  for (int y = 0; y < b.height; ++y)
+    for (int x = 0; x < b.width; ++x) ASSERT_EQ(b.at(x, y), c.at(x, y)) << x << "," << y;
 }
 
 TEST_F(RenderTool, RunDirectoryBecomesAPngSequenceWithOneCameraAndOneColourRange) {
