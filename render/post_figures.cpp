@@ -141,6 +141,93 @@ ChartSpec contact_curves_chart(const post::Analysis& a, const PostFigureOptions&
   return spec;
 }
 
+ChartSpec scale_chart(const post::Analysis& a, const PostFigureOptions& o, bool displacement) {
+  ChartSpec spec;
+  spec.title = displacement ? "Peak shear displacement against the joint's length"
+                            : "Peak shear strength against the joint's length";
+  spec.x_title = "box length along the shear (mm)";
+  spec.y_title = displacement ? "shear displacement at the peak (mm)" : "peak shear stress (MPa)";
+  spec.width = o.chart_width;
+  spec.height = o.chart_height;
+  spec.legend_corner = displacement ? ChartSpec::Corner::top_left : ChartSpec::Corner::bottom_left;
+  size_t colour = 0;
+  for (const post::StressGroup& g : scale_groups(a)) {
+    std::vector<std::pair<double, double>> points;
+    for (size_t i : g.runs) {
+      const post::RunSummary& s = a.runs[i].summary;
+      points.emplace_back(s.box_length_m / kMm, displacement ? s.peak_shear_displacement_m / kMm
+                                                             : s.peak_shear_stress_pa / kMPa);
+    }
+    std::sort(points.begin(), points.end());
+    ChartSeries line, dots;
+    line.label = number_label(g.normal_stress_pa / kMPa) + " MPa";
+    line.colour = dots.colour = categorical(static_cast<int>(colour++));
+    dots.style = ChartStyle::points;
+    // Every run a dot; the line through the mean of the runs (seeds) of each length.
+    for (size_t k = 0; k < points.size();) {
+      size_t e = k;
+      double sum = 0;
+      while (e < points.size() && std::abs(points[e].first - points[k].first) <=
+                                      1e-9 * std::max(points[e].first, points[k].first))
+        sum += points[e].second, dots.x.push_back(points[e].first),
+            dots.y.push_back(points[e].second), ++e;
+      line.x.push_back(points[k].first);
+      line.y.push_back(sum / static_cast<double>(e - k));
+      k = e;
+    }
+    spec.series.push_back(std::move(line));
+    spec.series.push_back(std::move(dots));
+  }
+  if (!spec.series.empty()) {
+    double lo = INFINITY, hi = 0;
+    for (const ChartSeries& s : spec.series)
+      for (double y : s.y) lo = std::min(lo, y), hi = std::max(hi, y);
+    spec.y_range = std::make_pair(0.0, 1.15 * hi > 0 ? 1.15 * hi : 1.0);
+    double xmax = 0;
+    for (const ChartSeries& s : spec.series)
+      for (double x : s.x) xmax = std::max(xmax, x);
+    spec.x_range = std::make_pair(0.0, 1.1 * xmax);
+  }
+  return spec;
+}
+
+std::vector<post::StressGroup> scale_groups(const post::Analysis& a) {
+  // The runs of one normal stress and stiffness, when they hold two box lengths or more.
+  std::vector<post::StressGroup> out;
+  std::vector<post::StressGroup> by_stress;
+  auto same = [](double x, double y) {
+    return std::abs(x - y) <= 1e-9 * std::max(std::abs(x), std::abs(y));
+  };
+  for (size_t i = 0; i < a.runs.size(); ++i) {
+    const post::RunSummary& s = a.runs[i].summary;
+    auto g = std::find_if(by_stress.begin(), by_stress.end(), [&](const post::StressGroup& x) {
+      return same(x.normal_stress_pa, s.normal_stress_pa) &&
+             same(x.normal_stiffness_pa_per_m, s.normal_stiffness_pa_per_m);
+    });
+    if (g == by_stress.end()) {
+      by_stress.push_back({});
+      g = by_stress.end() - 1;
+      g->normal_stress_pa = s.normal_stress_pa;
+      g->normal_stiffness_pa_per_m = s.normal_stiffness_pa_per_m;
+    }
+    g->runs.push_back(i);
+  }
+  for (post::StressGroup g : by_stress) {
+    std::vector<double> lengths;
+    for (size_t i : g.runs)
+      if (a.runs[i].summary.box_length_m > 0) lengths.push_back(a.runs[i].summary.box_length_m);
+    std::sort(lengths.begin(), lengths.end());
+    const auto distinct =
+        std::unique(lengths.begin(), lengths.end(),
+                    [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::max(x, y); }) -
+        lengths.begin();
+    if (distinct < 2) continue;
+    std::erase_if(g.runs, [&](size_t i) { return !(a.runs[i].summary.box_length_m > 0); });
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
 ChartSpec envelope_chart(const post::Analysis& a, const PostFigureOptions& o) {
   ChartSpec spec;
   spec.title = "Peak shear strength envelope";
@@ -410,6 +497,10 @@ std::vector<DrawnFigure> draw_post_figures(const post::Analysis& a, const PostFi
   chart(crack_curves_chart(a, o), "crack_curves", "crack_curves.png");
   if (const ChartSpec c = contact_curves_chart(a, o); !c.series.empty())
     chart(c, "contact_curves", "contact_curves.png");
+  if (!scale_groups(a).empty()) {
+    chart(scale_chart(a, o, false), "scale_strength", "scale_strength.png");
+    chart(scale_chart(a, o, true), "scale_displacement", "scale_displacement.png");
+  }
   const std::vector<std::string> labels = run_labels(a);
   for (size_t i = 0; i < a.runs.size(); ++i) {
     const post::Run& run = a.runs[i];

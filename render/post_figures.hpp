@@ -37,6 +37,11 @@ ChartSpec dilation_curves_chart(const post::Analysis& analysis, const PostFigure
 ChartSpec contact_curves_chart(const post::Analysis& a, const PostFigureOptions& o);
 ChartSpec crack_curves_chart(const post::Analysis& analysis, const PostFigureOptions& options);
 ChartSpec envelope_chart(const post::Analysis& analysis, const PostFigureOptions& options);
+// A scale series: the runs of each normal stress that hold two box lengths or more, and the
+// chart of their peak strength (or peak displacement) against the box's length.
+std::vector<post::StressGroup> scale_groups(const post::Analysis& analysis);
+ChartSpec scale_chart(const post::Analysis& analysis, const PostFigureOptions& options,
+                      bool displacement);
 
 // The legend label of each run: its normal stress ("5 MPa"), with the run's name when two runs
 // share a normal stress.

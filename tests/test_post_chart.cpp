@@ -378,3 +378,45 @@ TEST(PostChart, WallDamageMapsFollowEachWallOverTheTest) {
   EXPECT_NEAR(hot_at(s + "upper_at_the_end.png"), 8.0 / 12, 0.12);
   EXPECT_NEAR(hot_at(s + "lower_at_the_end.png"), 2.0 / 12, 0.12);
 }
+
+TEST(PostChart, ScaleChartDrawsEachLengthsPeakAndTheMeanOfItsSeeds) {
+  // 5 MPa on boxes of 20, 40 and 80 mm (two seeds at 40 mm: 4.8 and 5.2 MPa), and 10 MPa at
+  // one length only, which is no scale series.
+  std::vector<rj::post::Run> runs;
+  auto run = [&](double sn, double length, double peak, double dp) {
+    rj::post::Run r;
+    r.name = std::to_string(runs.size());
+    r.summary.normal_stress_pa = sn;
+    r.summary.box_length_m = length;
+    r.summary.peak_shear_stress_pa = peak;
+    r.summary.peak_shear_displacement_m = dp;
+    r.curve = {{0, 0, 0, 0, sn}, {1, 1e-3, 0, peak, sn}};
+    runs.push_back(r);
+  };
+  run(5e6, 0.02, 6e6, 0.5e-3);
+  run(5e6, 0.04, 4.8e6, 0.8e-3);
+  run(5e6, 0.04, 5.2e6, 0.8e-3);
+  run(5e6, 0.08, 4e6, 1.2e-3);
+  run(10e6, 0.04, 9e6, 0.7e-3);
+  const rj::post::Analysis a = rj::post::analyse(runs, {});
+  const std::vector<rj::post::StressGroup> g = scale_groups(a);
+  ASSERT_EQ(g.size(), 1u);
+  EXPECT_EQ(g[0].runs.size(), 4u);
+  PostFigureOptions o;
+  o.chart_width = 800;
+  o.chart_height = 600;
+  const ChartSpec spec = scale_chart(a, o, false);
+  ASSERT_EQ(spec.series.size(), 2u); // the line through the means, the dots of every run
+  EXPECT_EQ(spec.series[0].x, (std::vector<double>{20, 40, 80}));
+  EXPECT_NEAR(spec.series[0].y[1], 5.0, 1e-12);
+  const ChartImage c = render_chart(spec);
+  for (const auto& [x, y] : {std::pair{20.0, 6.0}, {40.0, 4.8}, {40.0, 5.2}, {80.0, 4.0}}) {
+    const auto [px, py] = c.to_pixel(x, y);
+    EXPECT_TRUE(colour_near(c.image, px, py, categorical(0), 1)) << x << " mm, " << y << " MPa";
+  }
+  // The line passes through the 40 mm mean (5 MPa), between the two seeds' dots.
+  const auto [mx, my] = c.to_pixel(30.0, 5.5);
+  EXPECT_TRUE(colour_near(c.image, mx, my, categorical(0), 2));
+  const ChartSpec d = scale_chart(a, o, true);
+  EXPECT_EQ(d.series[0].y, (std::vector<double>{0.5, 0.8, 1.2})); // mm, growing with length
+}

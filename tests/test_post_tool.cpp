@@ -301,3 +301,26 @@ TEST_F(PostTool, MaterialSuppliesJcsFrictionAndTensileForBartonAndGrasselli) {
   ASSERT_EQ(s.code, 0) << s.err;
   EXPECT_NE(s.err.find("Grasselli skipped: no tensile strength"), std::string::npos) << s.err;
 }
+
+// samples/scale-series.sh on small crops (rmin 0.8 mm, 0.4 mm of shear): the same surface cut
+// to two lengths, sheared at one normal stress; rj-post's scale charts draw each length's peak.
+TEST_F(PostTool, ScaleSeriesOfSmallCropsPlotsPeakAgainstLength) {
+  const fs::path out = dir / "scale";
+  const std::string cmd = "SIZES='18 26' RMIN=0.8mm RMS=0.2mm DISPLACEMENT=0.02 RJ_THREADS=1 "
+                          "RJ_BIN=" RJ_BIN_DIR " bash " RJ_SOURCE_DIR "/samples/scale-series.sh " +
+                          out.string() + " > " + (dir / "scale.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir / "scale.txt");
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "report" / "summary.json"));
+  ASSERT_EQ(j["runs"].size(), 2u);
+  const double l0 = j["runs"][0]["box_length_m"].get<double>(),
+               l1 = j["runs"][1]["box_length_m"].get<double>();
+  EXPECT_NEAR(std::max(l0, l1) / std::min(l0, l1), 26.0 / 18.0, 0.06); // the particles' reach
+  // Different lengths are not seeds of one test: two envelope points, no ensemble.
+  EXPECT_EQ(j["ensembles"].size(), 2u);
+  // Each length's peak where it is on the strength chart (dots in the line's colour).
+  const rj::render::Image im = rj::render::read_png(out / "report" / "scale_strength.png");
+  EXPECT_GT(distinct_colours(im), 8);
+  EXPECT_NE(slurp(out / "report" / "report.html").find("scale_displacement.png"),
+            std::string::npos);
+  EXPECT_NE(slurp(out / "table.txt").find("L_mm"), std::string::npos);
+}

@@ -26,7 +26,8 @@ std::vector<StressGroup> group_by_normal_stress(const std::vector<Run>& runs) {
     const RunSummary& s = runs[i].summary;
     auto g = std::find_if(groups.begin(), groups.end(), [&](const StressGroup& x) {
       return same(x.normal_stress_pa, s.normal_stress_pa) &&
-             same(x.normal_stiffness_pa_per_m, s.normal_stiffness_pa_per_m);
+             same(x.normal_stiffness_pa_per_m, s.normal_stiffness_pa_per_m) &&
+             same(runs[x.runs.front()].summary.box_length_m, s.box_length_m);
     });
     if (g == groups.end()) {
       groups.push_back({s.normal_stress_pa, s.normal_stiffness_pa_per_m, {}, {}, {}, {}, {}, {}});

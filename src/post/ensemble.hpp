@@ -1,7 +1,8 @@
 #pragma once
-// Seed ensembles: the runs of a series that share a normal stress and normal stiffness (the
-// same test on specimens of different seeds) and the mean and scatter of what they measured.
-// A strength without its scatter is not a result, so the envelopes are fitted to these means.
+// Seed ensembles: the runs of a series that share a normal stress, normal stiffness and box
+// length (the same test on specimens of different seeds) and the mean and scatter of what they
+// measured. A strength without its scatter is not a result, so the envelopes are fitted to these
+// means.
 #include <cstddef>
 #include <vector>
 
@@ -19,8 +20,8 @@ struct StressGroup {
   Stats peak_dilation_angle_deg;
 };
 
-// Runs whose nominal normal stress and normal stiffness agree within 1e-9 relative form a group;
-// groups come in the order of their first run.
+// Runs whose nominal normal stress, normal stiffness and box length (when recorded) agree
+// within 1e-9 relative form a group; groups come in the order of their first run.
 std::vector<StressGroup> group_by_normal_stress(const std::vector<Run>& runs);
 
 } // namespace rj::post

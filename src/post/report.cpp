@@ -302,6 +302,7 @@ json summary_json(const Analysis& a, const std::vector<Figure>& figures) {
          {"shear_displacement_m", s.shear_displacement_m},
          {"velocity_m_per_s", s.velocity_m_per_s},
          {"peak_contact_area_ratio", finite_or_null(s.peak_contact_area_ratio)},
+         {"box_length_m", s.box_length_m > 0 ? json(s.box_length_m) : json()},
          {"curve_samples", r.curve.size()},
          {"final_state", r.final_state.empty() ? json() : json(r.final_state.string())}});
   }
@@ -681,6 +682,16 @@ std::string report_html(const Analysis& a, const std::vector<Figure>& figures) {
   figures_of("dilation_curves");
   figures_of("crack_curves");
   figures_of("contact_curves");
+
+  bool any_scale = false;
+  for (const Figure& f : figures) any_scale = any_scale || f.kind.rfind("scale_", 0) == 0;
+  if (any_scale) {
+    h << "<h2>Scale</h2>\n<p>The same test on joints of several lengths (boxes of several sizes "
+         "along the shear), one line per normal stress. Bandis et al. (1981) found the peak "
+         "strength falling and the peak displacement growing with the joint's size.</p>\n";
+    figures_of("scale_strength");
+    figures_of("scale_displacement");
+  }
 
   bool any_damage = false;
   for (const Figure& f : figures) any_damage = any_damage || f.kind == "damage";

@@ -94,7 +94,9 @@ Analysis analyse(std::vector<Run> runs, const PostOptions& options);
 
 // An image of the report, its file name relative to the report directory.
 struct Figure {
-  std::string kind; // "envelope", "shear_curves", "dilation_curves", "crack_curves", "contact_curves", "damage", "wall_damage"
+  std::string
+      kind; // "envelope", "shear_curves", "dilation_curves", "crack_curves", "contact_curves",
+            // "scale_strength", "scale_displacement", "damage", "wall_damage"
   std::string file;
   std::string caption;
   std::string run; // the run's name, for a damage map

@@ -161,6 +161,11 @@ RunSummary read_run_summary(const fs::path& file) {
   s.joint_area_m2 = finite(j, file, "joint_area_m2");
   s.shear_displacement_m = finite(j, file, "shear_displacement_m");
   s.velocity_m_per_s = finite(j, file, "velocity_m_per_s");
+  if (j.contains("box_length_m")) {
+    s.box_length_m = finite(j, file, "box_length_m");
+    if (!(s.box_length_m > 0))
+      throw std::runtime_error(file.string() + ": 'box_length_m' must be positive");
+  }
   if (j.contains("peak_contact_area_ratio")) {
     s.peak_contact_area_ratio = finite(j, file, "peak_contact_area_ratio");
     if (!(s.peak_contact_area_ratio >= 0 && s.peak_contact_area_ratio <= 1))

@@ -67,6 +67,8 @@ struct RunSummary {
   // Optional (rj-shear writes it): the normal stress at the peak, which under constant normal
   // stiffness differs from the initial one. 0 when absent.
   double peak_normal_stress_pa = 0;
+  // Optional: the box's length along the shear (the joint's size), m; 0 when absent.
+  double box_length_m = 0;
   // Optional: the share of the shared joint surface in contact at the peak; NaN when absent.
   double peak_contact_area_ratio = NAN;
 
