@@ -92,6 +92,11 @@ rj::SpecimenSpec genesis_spec(const po::variables_map& vm, const rj::MaterialFil
   return spec;
 }
 
+// What the tools offer when a scan does not cover the specimen.
+constexpr const char* kCoverageHint =
+    "; rj-import --crop max cuts the surface to that rectangle, --joint-centre X,Y puts the "
+    "specimen on it";
+
 // The joint to insert, when --joint names one.
 struct JointRequest {
   std::string path;
@@ -124,9 +129,13 @@ std::optional<JointRequest> joint_request(const po::variables_map& vm,
   const rj::Bounds b = j.surface.bounds();
   const Eigen::Vector2d at = j.insertion.centre.value_or(
       Eigen::Vector2d(0.5 * (b.min.x() + b.max.x()), 0.5 * (b.min.y() + b.max.y())));
-  rj::require_coverage(
-      j.surface, {at.x(), at.y(), spec.size.x() - 2 * spec.rmin, spec.size.y() - 2 * spec.rmin},
-      0.5 * spec.rmin);
+  try {
+    rj::require_coverage(
+        j.surface, {at.x(), at.y(), spec.size.x() - 2 * spec.rmin, spec.size.y() - 2 * spec.rmin},
+        0.5 * spec.rmin);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(e.what()) + kCoverageHint);
+  }
   return j;
 }
 

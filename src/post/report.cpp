@@ -174,7 +174,7 @@ void take_from_material(PostOptions& o, std::vector<std::string>& notes) {
                       m.calibration->tensile_test + " tensile strength its seeds reached" + from);
     } else
       notes.push_back("sigma_t: the material was calibrated without a tensile target" + from +
-                      " (give --tensile)");
+                      " (give the tensile strength)");
   }
 }
 
@@ -262,7 +262,7 @@ Analysis analyse(std::vector<Run> runs, const PostOptions& given) {
     a.notes.push_back("Grasselli skipped: no part of the surface faces the shear (A0 = 0)");
   else if (!options.tensile_pa || !options.basic_friction)
     a.notes.push_back(std::string("Grasselli skipped: no ") +
-                      (!options.tensile_pa ? "tensile strength (--tensile or a material "
+                      (!options.tensile_pa ? "tensile strength (given, or from a material "
                                              "calibrated with one)"
                                            : "basic friction angle"));
   else {

@@ -66,7 +66,7 @@ void require_coverage(const TriangleMesh& surface, const PlanRectangle& footprin
       << footprint.centre_x * 1e3 << ", " << footprint.centre_y * 1e3
       << ") mm; the largest rectangle the surface covers is " << mm(r.length, r.width)
       << " centred at (" << r.centre_x * 1e3 << ", " << r.centre_y * 1e3
-      << ") mm (rj-import --crop max cuts to it; --joint-centre places the specimen on it)";
+      << ") mm (crop the surface to it, or centre the specimen on it)";
   throw std::invalid_argument(msg.str());
 }
 

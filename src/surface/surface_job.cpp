@@ -130,7 +130,7 @@ SurfaceResult run_surface_job(const SurfaceJob& job, const Warn& warn) {
         << gap->y() * 1e3 << ") mm; the largest rectangle the surface covers is "
         << r.covered.length * 1e3 << " x " << r.covered.width * 1e3 << " mm centred at ("
         << r.covered.centre_x * 1e3 << ", " << r.covered.centre_y * 1e3
-        << ") mm (--crop max cuts to it)";
+        << ") mm (a crop to max cuts to it)";
       warn(s.str());
     }
   }
