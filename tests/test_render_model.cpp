@@ -160,28 +160,33 @@ TEST(RenderModel, JointStatesStayVisibleEdgeOnInTheFrontView) {
   EXPECT_EQ(d.at(rj::Vec3(grid_x(1), grid_y(0), 0.5e-3)), (Rgb{0, 0, 0}));
 }
 
-TEST(RenderModel, JointContactColoursEachTriangleByItsNearestJoint) {
-  // The joints over x > 0 open (the walls parted there), the others sticking: each triangle
-  // takes the state of the joint nearest its centroid, so those with centroids at x < 0 are in
-  // contact, half of the surface.
+TEST(RenderModel, JointContactColoursEachTriangleByTheWallsAperture) {
+  // The upper block's grains over x > 0 lifted 0.1 mm (the walls parted there), the others in
+  // place: a triangle is in contact where its patch (two radii in plan) holds no lifted grain.
   rj::Model m = rj::test::joint_model();
-  const rj::Particles& p = m.particles;
-  for (rj::SmoothJoint& j : m.smooth_joints) {
-    const bool parted = p.x[j.i].x() > 0;
-    j.state = parted ? rj::JointState::open : rj::JointState::sticking;
-    j.bonded = false;
-    j.normal_force = parted ? 0.0 : 10.0;
-    j.overlap = parted ? -1e-4 : 2e-8; // the walls apart, or pressed
-  }
+  rj::Particles& p = m.particles;
+  std::vector<rj::Vec3> lifted;
+  for (size_t k = 0; k < p.size(); ++k)
+    if (p.side[k] > 0 && p.x[k].x() > 0) {
+      p.x[k].z() += 1e-4;
+      lifted.push_back(p.x[k]);
+    }
   const rj::TriangleMesh& mesh = m.joint->mesh;
   auto centroid = [&](size_t t) -> rj::Vec3 {
     return (mesh.corner(t, 0) + mesh.corner(t, 1) + mesh.corner(t, 2)) / 3.0;
   };
+  auto apart = [&](const rj::Vec3& c) {
+    for (const rj::Vec3& g : lifted)
+      if (std::hypot(g.x() - c.x(), g.y() - c.y()) <= 2 * rj::test::kR) return true;
+    return false;
+  };
   const rj::ContactMap map = rj::joint_contact_map(m);
-  EXPECT_NEAR(map.ratio(), 0.5, 1e-12);
+  // Only the triangles of the squares at x < -2 mm have no lifted grain in their patches: 4
+  // of the 12.
+  EXPECT_NEAR(map.ratio(), 1.0 / 3, 1e-12);
   const Drawn d = draw(m, "joint-contact");
   for (size_t t = 0; t < mesh.triangle_count(); ++t) {
-    const int expected = centroid(t).x() < 0 ? 1 : 0;
+    const int expected = apart(centroid(t)) ? 0 : 1;
     EXPECT_EQ(map.state[t], expected) << t;
     EXPECT_LE(colour_distance(d.at(centroid(t)), rj::render::joint_contact_colour(expected)), 4)
         << t;

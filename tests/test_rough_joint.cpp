@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "joint/contact_map.hpp"
 #include "joint/joint_surface.hpp"
 #include "shear_fixtures.hpp"
 #include "surface/mated_walls.hpp"
@@ -87,6 +88,38 @@ TEST(RoughJoint, SawToothRidesUpAndDownItsTeethOverAWholeWavelength) {
   EXPECT_GT(n, 30);
   // Back in the next valley the joint has closed again.
   EXPECT_LT(std::abs(r.rows.back().normal_displacement), 0.05 * rigid(0.5 * L));
+  // The contact map follows rigid walls: the upper block's faces lie on the lower's over the
+  // faces that face the shear, from ds past each valley to the ridge, on the way up, then over
+  // the lee faces on the way down; the rest of the walls have parted. Rigid walls here: the
+  // same map with every grain of the upper block moved by (ds, 0, rise). The map is made of
+  // whole triangles, so where the contact's edge crosses a triangle's centroid a whole column
+  // of them changes at once: the edge is checked to lie within 50 um of the rigid walls' at the
+  // box's displacement, the ratio between the rigid walls' ratios 50 um either side (measured:
+  // up to 28 um, on the way down; the row's displacement is the box's, not the block's).
+  const JointSurface& teeth = *r.model.joint;
+  const Bounds plan = teeth.mesh.bounds(); // the box's frame: the surface centred on it
+  const double cx = 0.5 * (plan.min.x() + plan.max.x()), cy = 0.5 * (plan.min.y() + plan.max.y());
+  std::vector<WallGrain> lower;
+  for (double y = plan.min.y(); y <= plan.max.y(); y += 2e-4)
+    for (double x = plan.min.x(); x <= plan.max.x(); x += 2e-4)
+      lower.push_back({Vec3(x, y, 0), Vec3::Zero()});
+  auto rigid_walls = [&](double ds) {
+    const Vec3 u(ds, 0, rigid(ds));
+    std::vector<WallGrain> upper;
+    for (const WallGrain& g : lower) upper.push_back({g.position + u, u});
+    return contact_map(teeth, lower, upper, {cx + 0.5 * ds, cy, 0.024 - ds, 0.008}, {4e-4, 1e-6})
+        .ratio();
+  };
+  int mapped = 0;
+  for (const ShearRow& row : r.rows) {
+    const double ds = row.shear_displacement, f = ds / L;
+    if (f < 0.05 || (f > 0.45 && f < 0.55) || f > 0.95) continue;
+    const double a = rigid_walls(ds - 5e-5), b = rigid_walls(ds + 5e-5);
+    EXPECT_GE(row.contact_area_ratio, std::min(a, b) - 0.03) << "at ds " << ds;
+    EXPECT_LE(row.contact_area_ratio, std::max(a, b) + 0.03) << "at ds " << ds;
+    ++mapped;
+  }
+  EXPECT_GT(mapped, 100);
 }
 
 TEST(RoughJoint, SinusoidRisesAsTwiceItsAmplitudeTimesTheSineOfPiDsOverTheWavelength) {

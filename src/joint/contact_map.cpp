@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "joint/joint_surface.hpp"
 
@@ -11,61 +12,63 @@ namespace rj {
 
 namespace {
 
-// The points in plan, bucketed on a square grid: the nearest to a query is among the cells
-// within reach of it.
+// The grains in plan, bucketed on a square grid: those within a radius of a point are among
+// the cells that radius spans.
 class PlanGrid {
 public:
-  PlanGrid(const std::vector<Vec3>& points, double cell) : points_(points), cell_(cell) {
-    if (points.empty()) return;
+  PlanGrid(const std::vector<WallGrain>& grains, double cell) : grains_(grains), cell_(cell) {
+    if (grains.empty()) return;
     x0_ = y0_ = std::numeric_limits<double>::infinity();
     double x1 = -x0_, y1 = -y0_;
-    for (const Vec3& p : points) {
-      x0_ = std::min(x0_, p.x()), y0_ = std::min(y0_, p.y());
-      x1 = std::max(x1, p.x()), y1 = std::max(y1, p.y());
+    for (const WallGrain& g : grains) {
+      x0_ = std::min(x0_, g.position.x()), y0_ = std::min(y0_, g.position.y());
+      x1 = std::max(x1, g.position.x()), y1 = std::max(y1, g.position.y());
     }
     nx_ = static_cast<long>((x1 - x0_) / cell_) + 1;
     ny_ = static_cast<long>((y1 - y0_) / cell_) + 1;
     start_.assign(static_cast<size_t>(nx_ * ny_) + 1, 0);
-    for (const Vec3& p : points) ++start_[index(p.x(), p.y()) + 1];
+    for (const WallGrain& g : grains) ++start_[index(g.position) + 1];
     for (size_t k = 1; k < start_.size(); ++k) start_[k] += start_[k - 1];
-    items_.resize(points.size());
+    items_.resize(grains.size());
     std::vector<size_t> fill(start_.begin(), start_.end() - 1);
-    for (size_t k = 0; k < points.size(); ++k)
-      items_[fill[index(points[k].x(), points[k].y())]++] = k;
+    for (size_t k = 0; k < grains.size(); ++k) items_[fill[index(grains[k].position)]++] = k;
   }
 
-  // The nearest point within reach (plan distance; ties to the lower index), or -1.
-  long nearest(double x, double y, double reach) const {
-    if (points_.empty()) return -1;
-    const long span = static_cast<long>(std::ceil(reach / cell_));
+  // The mean displacement of the grains within `radius` of (x, y) in plan, and how many there
+  // are (summed in index order, so the mean does not depend on the grid).
+  std::pair<Vec3, size_t> mean_displacement(double x, double y, double radius) const {
+    if (grains_.empty()) return {Vec3::Zero(), 0};
+    const long span = static_cast<long>(std::ceil(radius / cell_));
     const long cx = static_cast<long>(std::floor((x - x0_) / cell_));
     const long cy = static_cast<long>(std::floor((y - y0_) / cell_));
-    long best = -1;
-    double best_d2 = reach * reach;
+    found_.clear();
     for (long j = std::max(0L, cy - span); j <= std::min(ny_ - 1, cy + span); ++j)
       for (long i = std::max(0L, cx - span); i <= std::min(nx_ - 1, cx + span); ++i) {
         const size_t c = static_cast<size_t>(j * nx_ + i);
         for (size_t k = start_[c]; k < start_[c + 1]; ++k) {
-          const Vec3& p = points_[items_[k]];
+          const Vec3& p = grains_[items_[k]].position;
           const double d2 = (p.x() - x) * (p.x() - x) + (p.y() - y) * (p.y() - y);
-          const long idx = static_cast<long>(items_[k]);
-          if (d2 < best_d2 || (d2 == best_d2 && best >= 0 && idx < best)) best = idx, best_d2 = d2;
+          if (d2 <= radius * radius) found_.push_back(items_[k]);
         }
       }
-    return best;
+    std::sort(found_.begin(), found_.end());
+    Vec3 sum = Vec3::Zero();
+    for (size_t k : found_) sum += grains_[k].displacement;
+    return {found_.empty() ? sum : sum / static_cast<double>(found_.size()), found_.size()};
   }
 
 private:
-  size_t index(double x, double y) const {
-    const long i = std::clamp(static_cast<long>((x - x0_) / cell_), 0L, nx_ - 1);
-    const long j = std::clamp(static_cast<long>((y - y0_) / cell_), 0L, ny_ - 1);
+  size_t index(const Vec3& p) const {
+    const long i = std::clamp(static_cast<long>((p.x() - x0_) / cell_), 0L, nx_ - 1);
+    const long j = std::clamp(static_cast<long>((p.y() - y0_) / cell_), 0L, ny_ - 1);
     return static_cast<size_t>(j * nx_ + i);
   }
-  const std::vector<Vec3>& points_;
+  const std::vector<WallGrain>& grains_;
   double cell_;
   double x0_ = 0, y0_ = 0;
   long nx_ = 0, ny_ = 0;
   std::vector<size_t> start_, items_;
+  mutable std::vector<size_t> found_;
 };
 
 const Wall* find_wall(const Model& m, const char* name) {
@@ -76,42 +79,60 @@ const Wall* find_wall(const Model& m, const char* name) {
 
 } // namespace
 
-ContactMap contact_map(const TriangleMesh& surface, const std::vector<Vec3>& points,
-                       const std::vector<char>& touching, const PlanRectangle& shared,
-                       double reach) {
-  if (points.size() != touching.size())
-    throw std::invalid_argument("contact map: one contact state per point needed");
-  if (!(reach > 0)) throw std::invalid_argument("contact map: the reach must be positive");
+ContactMap contact_map(const JointSurface& surface, const std::vector<WallGrain>& lower,
+                       const std::vector<WallGrain>& upper, const PlanRectangle& shared,
+                       const ContactMapping& mapping) {
+  if (!(mapping.patch_radius > 0))
+    throw std::invalid_argument("contact map: the patch radius must be positive");
+  if (!(mapping.tolerance >= 0))
+    throw std::invalid_argument("contact map: the aperture tolerance must not be negative");
+  const TriangleMesh& mesh = surface.mesh;
   ContactMap map;
-  map.state.assign(surface.triangle_count(), -1);
-  const PlanGrid grid(points, reach / 2);
+  map.state.assign(mesh.triangle_count(), -1);
+  const PlanGrid below(lower, mapping.patch_radius), above(upper, mapping.patch_radius);
   const double x0 = shared.centre_x - shared.length / 2, x1 = shared.centre_x + shared.length / 2;
   const double y0 = shared.centre_y - shared.width / 2, y1 = shared.centre_y + shared.width / 2;
-  for (size_t t = 0; t < surface.triangle_count(); ++t) {
-    const Vec3 c = (surface.corner(t, 0) + surface.corner(t, 1) + surface.corner(t, 2)) / 3.0;
+  // The wall's height over c: the surface at insertion, moved by u (its point over c came from
+  // c - u in plan).
+  auto wall_height = [&](const Vec3& c, const Vec3& u) {
+    return surface.at(Vec3(c.x() - u.x(), c.y() - u.y(), c.z())).z + u.z();
+  };
+  for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+    const Vec3 c = (mesh.corner(t, 0) + mesh.corner(t, 1) + mesh.corner(t, 2)) / 3.0;
     if (c.x() < x0 || c.x() > x1 || c.y() < y0 || c.y() > y1) continue;
-    const long k = grid.nearest(c.x(), c.y(), reach);
-    const bool in = k >= 0 && touching[static_cast<size_t>(k)];
+    const auto [u_lo, n_lo] = below.mean_displacement(c.x(), c.y(), mapping.patch_radius);
+    const auto [u_up, n_up] = above.mean_displacement(c.x(), c.y(), mapping.patch_radius);
+    bool in = false;
+    if (n_lo > 0 && n_up > 0) {
+      const Vec3 a = mesh.area_vector(t);
+      const double cos_dip = std::abs(a.z()) / a.norm();
+      const double aperture = (wall_height(c, u_up) - wall_height(c, u_lo)) * cos_dip;
+      in = aperture < mapping.tolerance; // NaN over a hole: out of contact
+    }
     map.state[t] = in ? 1 : 0;
-    const double a = surface.area(t);
-    map.area_shared += a;
-    if (in) map.area_in_contact += a;
+    const double area = mesh.area(t);
+    map.area_shared += area;
+    if (in) map.area_in_contact += area;
   }
   return map;
+}
+
+ContactMapping default_contact_mapping(const Model& m) {
+  double rmax = 0, rsum = 0;
+  for (double r : m.particles.r) rmax = std::max(rmax, r), rsum += r;
+  const double rmean = m.particles.size() ? rsum / static_cast<double>(m.particles.size()) : 0;
+  return {rmax > 0 ? 2 * rmax : 1e-3, rmean > 0 ? 0.01 * rmean : 1e-6};
 }
 
 ContactMap joint_contact_map(const Model& m) {
   if (!m.joint) return {};
   const Particles& p = m.particles;
-  std::vector<Vec3> points;
-  std::vector<char> touching;
-  points.reserve(m.smooth_joints.size());
-  touching.reserve(m.smooth_joints.size());
-  for (const SmoothJoint& j : m.smooth_joints) {
-    points.push_back(0.5 * (p.x[j.i] + p.x[j.j]));
-    // The walls' own overlap, not the force: a joint whose spheres do not touch yet carries
-    // no force (its area ramps up with the spheres' overlap) while its walls already press.
-    touching.push_back(j.state == JointState::bonded || j.overlap > 0.0);
+  double rmax = 0;
+  for (double r : p.r) rmax = std::max(rmax, r);
+  std::vector<WallGrain> lower, upper;
+  for (size_t k = 0; k < p.size(); ++k) {
+    if (p.side[k] == 0 || (p.flags[k] & gouge) || p.joint_distance[k] > 3 * rmax) continue;
+    (p.side[k] < 0 ? lower : upper).push_back({p.x[k], p.x[k] - p.x0[k]});
   }
   const Bounds b = m.joint->mesh.bounds();
   PlanRectangle shared{0.5 * (b.min.x() + b.max.x()), 0.5 * (b.min.y() + b.max.y()), b.extent().x(),
@@ -125,9 +146,7 @@ ContactMap joint_contact_map(const Model& m) {
     const double y0 = ly0->point.y(), y1 = ly1->point.y();
     shared = {0.5 * (x0 + x1), 0.5 * (y0 + y1), std::max(0.0, x1 - x0), y1 - y0};
   }
-  double rmax = 0;
-  for (double r : p.r) rmax = std::max(rmax, r);
-  return contact_map(m.joint->mesh, points, touching, shared, rmax > 0 ? 2 * rmax : 1e-3);
+  return contact_map(*m.joint, lower, upper, shared, default_contact_mapping(m));
 }
 
 } // namespace rj
