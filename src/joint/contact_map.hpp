@@ -7,10 +7,10 @@
 // is the surface as it was at insertion, moved by the mean displacement of its block's grains
 // around the triangle (a patch), and a triangle is in contact where the two walls over its
 // centroid are closer than a tolerance (or interpenetrate, where an asperity has been crushed
-// into its debris). The contact's own overlap is tens of nanometres, below the micrometre
-// scatter of the walls as each grain carries them with its rotation, so the sign of single
-// joints' overlaps splits a face in contact about in half; the patch's mean translation does
-// not rotate, and its error is below a micrometre (docs/joint.md).
+// into its debris). A single smooth joint's overlap is no such measure: the contact's overlap
+// is tens of nanometres, the order of the walls' scatter from grain to grain, so its sign
+// splits a face in contact about in half, and a joint whose spheres have drawn apart reads
+// none. The patch's mean against a tolerance of micrometres splits nothing (docs/joint.md).
 #include <cstdint>
 #include <vector>
 
