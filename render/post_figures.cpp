@@ -166,12 +166,11 @@ ChartSpec scale_chart(const post::Analysis& a, const PostFigureOptions& o, bool 
     // Every run a dot; the line through the mean of the runs (seeds) of each length.
     for (size_t k = 0; k < points.size();) {
       size_t e = k;
-      double sum = 0;
-      while (e < points.size() && std::abs(points[e].first - points[k].first) <=
-                                      1e-9 * std::max(points[e].first, points[k].first))
-        sum += points[e].second, dots.x.push_back(points[e].first),
+      double length = 0, sum = 0;
+      while (e < points.size() && post::same_box_length(points[e].first, points[k].first))
+        length += points[e].first, sum += points[e].second, dots.x.push_back(points[e].first),
             dots.y.push_back(points[e].second), ++e;
-      line.x.push_back(points[k].first);
+      line.x.push_back(length / static_cast<double>(e - k));
       line.y.push_back(sum / static_cast<double>(e - k));
       k = e;
     }
@@ -218,9 +217,7 @@ std::vector<post::StressGroup> scale_groups(const post::Analysis& a) {
       if (a.runs[i].summary.box_length_m > 0) lengths.push_back(a.runs[i].summary.box_length_m);
     std::sort(lengths.begin(), lengths.end());
     const auto distinct =
-        std::unique(lengths.begin(), lengths.end(),
-                    [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::max(x, y); }) -
-        lengths.begin();
+        std::unique(lengths.begin(), lengths.end(), post::same_box_length) - lengths.begin();
     if (distinct < 2) continue;
     std::erase_if(g.runs, [&](size_t i) { return !(a.runs[i].summary.box_length_m > 0); });
     out.push_back(std::move(g));

@@ -380,8 +380,9 @@ TEST(PostChart, WallDamageMapsFollowEachWallOverTheTest) {
 }
 
 TEST(PostChart, ScaleChartDrawsEachLengthsPeakAndTheMeanOfItsSeeds) {
-  // 5 MPa on boxes of 20, 40 and 80 mm (two seeds at 40 mm: 4.8 and 5.2 MPa), and 10 MPa at
-  // one length only, which is no scale series.
+  // 5 MPa on boxes of 20, 40 and 80 mm (two seeds at 40 mm: 4.8 and 5.2 MPa, their walls
+  // 0.02 mm apart, as two seeds' packings stand), and 10 MPa at one length only, which is no
+  // scale series.
   std::vector<rj::post::Run> runs;
   auto run = [&](double sn, double length, double peak, double dp) {
     rj::post::Run r;
@@ -394,8 +395,8 @@ TEST(PostChart, ScaleChartDrawsEachLengthsPeakAndTheMeanOfItsSeeds) {
     runs.push_back(r);
   };
   run(5e6, 0.02, 6e6, 0.5e-3);
-  run(5e6, 0.04, 4.8e6, 0.8e-3);
-  run(5e6, 0.04, 5.2e6, 0.8e-3);
+  run(5e6, 0.03999, 4.8e6, 0.8e-3);
+  run(5e6, 0.04001, 5.2e6, 0.8e-3);
   run(5e6, 0.08, 4e6, 1.2e-3);
   run(10e6, 0.04, 9e6, 0.7e-3);
   const rj::post::Analysis a = rj::post::analyse(runs, {});
@@ -407,10 +408,11 @@ TEST(PostChart, ScaleChartDrawsEachLengthsPeakAndTheMeanOfItsSeeds) {
   o.chart_height = 600;
   const ChartSpec spec = scale_chart(a, o, false);
   ASSERT_EQ(spec.series.size(), 2u); // the line through the means, the dots of every run
-  EXPECT_EQ(spec.series[0].x, (std::vector<double>{20, 40, 80}));
+  ASSERT_EQ(spec.series[0].x.size(), 3u);
+  for (size_t k = 0; k < 3; ++k) EXPECT_NEAR(spec.series[0].x[k], 20.0 * (1 << k), 1e-9) << k;
   EXPECT_NEAR(spec.series[0].y[1], 5.0, 1e-12);
   const ChartImage c = render_chart(spec);
-  for (const auto& [x, y] : {std::pair{20.0, 6.0}, {40.0, 4.8}, {40.0, 5.2}, {80.0, 4.0}}) {
+  for (const auto& [x, y] : {std::pair{20.0, 6.0}, {39.99, 4.8}, {40.01, 5.2}, {80.0, 4.0}}) {
     const auto [px, py] = c.to_pixel(x, y);
     EXPECT_TRUE(colour_near(c.image, px, py, categorical(0), 1)) << x << " mm, " << y << " MPa";
   }

@@ -30,6 +30,7 @@ struct RunSpec {
   bool final_state = false;
   double peak_normal_stress_pa = 0; // written when > 0 (rj-shear writes it)
   double normal_stiffness_pa_per_m = 0;
+  double box_length_m = 0; // written when > 0 (rj-shear writes it)
 };
 
 // Shear stress rising linearly to the peak, then falling exponentially to the residual;
@@ -76,6 +77,7 @@ inline void write_run(const fs::path& dir, const RunSpec& s) {
                       {"shear_displacement_m", s.total_displacement_m},
                       {"velocity_m_per_s", 0.01}};
   if (s.peak_normal_stress_pa > 0) j["peak_normal_stress_pa"] = s.peak_normal_stress_pa;
+  if (s.box_length_m > 0) j["box_length_m"] = s.box_length_m;
   std::ofstream(dir / "summary.json") << j.dump(2) << "\n";
   if (s.final_state) {
     // Two layers of particles on either side of the joint, with a side array.

@@ -219,7 +219,8 @@ TEST_F(PostSeries, SurfaceReport) {
 
 TEST_F(PostSeries, SeedEnsemblesGiveMeanAndSpreadAndTheFitsTakeTheMeans) {
   // Three seeds at each of 1, 4 and 10 MPa, peaks scattered by -d, 0, +d about the line
-  // τ = 0.5 MPa + 0.7 σn: the means lie on it, each group's sample sd is d.
+  // τ = 0.5 MPa + 0.7 σn: the means lie on it, each group's sample sd is d. Each seed's box is a
+  // little longer (its walls stand at its own packing's extents): one length all the same.
   const double sn[] = {1e6, 4e6, 10e6}, d[] = {0.1e6, 0.2e6, 0.4e6};
   std::vector<fs::path> dirs;
   for (int i = 0; i < 3; ++i)
@@ -228,6 +229,7 @@ TEST_F(PostSeries, SeedEnsemblesGiveMeanAndSpreadAndTheFitsTakeTheMeans) {
       s.normal_stress_pa = sn[i];
       s.peak_shear_stress_pa = 0.5e6 + 0.7 * sn[i] + (seed - 1) * d[i];
       s.peak_shear_displacement_m = (0.4 + 0.1 * seed) * 1e-3;
+      s.box_length_m = 0.02 + seed * 1e-5;
       dirs.push_back(dir / ("sn" + std::to_string(i) + "_seed" + std::to_string(seed)));
       write_run(dirs.back(), s);
     }
@@ -236,6 +238,7 @@ TEST_F(PostSeries, SeedEnsemblesGiveMeanAndSpreadAndTheFitsTakeTheMeans) {
   cns.normal_stress_pa = 4e6;
   cns.normal_stiffness_pa_per_m = 1e12;
   cns.peak_shear_stress_pa = 3.5e6;
+  cns.box_length_m = 0.02;
   dirs.push_back(dir / "cns");
   write_run(dirs.back(), cns);
   std::ofstream(dir / "rose.json") << R"({"z2_x": 0.2, "sampling_interval_m": 0.0005,
@@ -259,6 +262,12 @@ TEST_F(PostSeries, SeedEnsemblesGiveMeanAndSpreadAndTheFitsTakeTheMeans) {
     EXPECT_NEAR(a.groups[k].peak_shear_displacement_m.sd, 0.1e-3, 1e-15);
   }
   EXPECT_EQ(a.groups[2].peak_shear_stress_pa.sd, 0.0);
+  // Lengths within 2% are one length; a scale series' sizes are not, nor a run that records
+  // none beside one that does.
+  EXPECT_TRUE(same_box_length(0.02, 0.02002));
+  EXPECT_FALSE(same_box_length(0.02, 0.025));
+  EXPECT_TRUE(same_box_length(0.0, 0.0));
+  EXPECT_FALSE(same_box_length(0.0, 0.02));
   // The fits take the four means; the CNS point (3.5 MPa at 4 MPa) lies off the line.
   ASSERT_EQ(a.points.size(), 4u);
   EXPECT_DOUBLE_EQ(a.points[1].shear_stress_pa, a.groups[1].peak_shear_stress_pa.mean);

@@ -20,6 +20,11 @@ Stats stats_of(const std::vector<Run>& runs, const StressGroup& g, Field field) 
 
 } // namespace
 
+bool same_box_length(double a, double b) {
+  if (!(a > 0) || !(b > 0)) return !(a > 0) && !(b > 0);
+  return std::abs(a - b) <= 0.02 * std::max(a, b);
+}
+
 std::vector<StressGroup> group_by_normal_stress(const std::vector<Run>& runs) {
   std::vector<StressGroup> groups;
   for (size_t i = 0; i < runs.size(); ++i) {
@@ -27,7 +32,7 @@ std::vector<StressGroup> group_by_normal_stress(const std::vector<Run>& runs) {
     auto g = std::find_if(groups.begin(), groups.end(), [&](const StressGroup& x) {
       return same(x.normal_stress_pa, s.normal_stress_pa) &&
              same(x.normal_stiffness_pa_per_m, s.normal_stiffness_pa_per_m) &&
-             same(runs[x.runs.front()].summary.box_length_m, s.box_length_m);
+             same_box_length(runs[x.runs.front()].summary.box_length_m, s.box_length_m);
     });
     if (g == groups.end()) {
       groups.push_back({s.normal_stress_pa, s.normal_stiffness_pa_per_m, {}, {}, {}, {}, {}, {}});

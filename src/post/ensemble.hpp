@@ -20,8 +20,13 @@ struct StressGroup {
   Stats peak_dilation_angle_deg;
 };
 
-// Runs whose nominal normal stress, normal stiffness and box length (when recorded) agree
-// within 1e-9 relative form a group; groups come in the order of their first run.
+// Whether two runs' box lengths (m; 0 when not recorded) are one length. The box's walls stand
+// at its packing's extents, so specimens of different seeds cut to one size differ by a fraction
+// of a grain (0.05% measured on the scale series); lengths within 2% are one.
+bool same_box_length(double a, double b);
+
+// Runs whose nominal normal stress and normal stiffness agree within 1e-9 relative and whose box
+// lengths are one length form a group; groups come in the order of their first run.
 std::vector<StressGroup> group_by_normal_stress(const std::vector<Run>& runs);
 
 } // namespace rj::post
