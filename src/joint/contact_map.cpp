@@ -127,11 +127,11 @@ ContactMapping default_contact_mapping(const Model& m) {
 ContactMap joint_contact_map(const Model& m) {
   if (!m.joint) return {};
   const Particles& p = m.particles;
-  double rmax = 0;
-  for (double r : p.r) rmax = std::max(rmax, r);
+  const ContactMapping mapping = default_contact_mapping(m);
+  const double depth = 1.5 * mapping.patch_radius; // three largest radii
   std::vector<WallGrain> lower, upper;
   for (size_t k = 0; k < p.size(); ++k) {
-    if (p.side[k] == 0 || (p.flags[k] & gouge) || p.joint_distance[k] > 3 * rmax) continue;
+    if (p.side[k] == 0 || (p.flags[k] & gouge) || p.joint_distance[k] > depth) continue;
     (p.side[k] < 0 ? lower : upper).push_back({p.x[k], p.x[k] - p.x0[k]});
   }
   const Bounds b = m.joint->mesh.bounds();
@@ -146,7 +146,7 @@ ContactMap joint_contact_map(const Model& m) {
     const double y0 = ly0->point.y(), y1 = ly1->point.y();
     shared = {0.5 * (x0 + x1), 0.5 * (y0 + y1), std::max(0.0, x1 - x0), y1 - y0};
   }
-  return contact_map(*m.joint, lower, upper, shared, default_contact_mapping(m));
+  return contact_map(*m.joint, lower, upper, shared, mapping);
 }
 
 } // namespace rj
