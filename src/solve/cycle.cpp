@@ -10,6 +10,7 @@
 
 #include "joint/joint_surface.hpp"
 #include "solve/clusters.hpp"
+#include "solve/instruction_sets.hpp"
 #include "solve/neighbors.hpp"
 
 namespace rj {
@@ -20,7 +21,9 @@ namespace {
 inline Vec3 damped(const Vec3& load, const Vec3& velocity, double alpha) {
   Vec3 out = load;
   for (int d = 0; d < 3; ++d) {
-    const double s = velocity[d] > 0.0 ? 1.0 : (velocity[d] < 0.0 ? -1.0 : 0.0);
+    // sign(v) as arithmetic, not branches: the signs of a settling packing are a coin toss
+    const double s =
+        static_cast<double>(velocity[d] > 0.0) - static_cast<double>(velocity[d] < 0.0);
     out[d] -= alpha * std::abs(load[d]) * s;
   }
   return out;
@@ -80,20 +83,32 @@ public:
         broken_(static_cast<size_t>(omp_get_max_threads())),
         broken_joints_(static_cast<size_t>(omp_get_max_threads())) {}
 
-  static constexpr size_t chunk = 1024; // particles per task of the motion
-
   void run() {
     const size_t n = p_.size();
     if (frames_) cluster_velocities();
     const size_t blocks = in_.block_begin.size() - 1;
     if constexpr (Tracked) {
       block_energy_.assign(blocks, ContactEnergy{});
-      chunk_energy_.assign((n + chunk - 1) / chunk, MotionEnergy{});
+      motion_energy_.assign(blocks, MotionEnergy{});
       loaded_before_.clear();
       for (const AppliedLoad& l : m_.loads)
         loaded_before_.push_back({p_.v[l.particle], p_.w[l.particle]});
     }
-    const bool has_leftovers = in_.block_pairs.back() < in_.pairs.size();
+    // A block's loads are complete once the odd blocks on either side of it are done, unless
+    // a leftover pair (one that reaches beyond the next block, run last) acts on it: the odd
+    // pass moves its block and the next while they are still in the cache, and the blocks of
+    // leftover pairs move after those pairs. (Block 0, which no odd block precedes, is the odd
+    // pass's first task.)
+    late_.assign(blocks, 0);
+    const size_t leftovers = in_.block_pairs.back();
+    auto block_of = [&](uint32_t k) {
+      return static_cast<size_t>(
+          std::upper_bound(in_.block_begin.begin(), in_.block_begin.end(), k) -
+          in_.block_begin.begin() - 1);
+    };
+    for (size_t q = leftovers; q < in_.pairs.size(); ++q)
+      late_[block_of(in_.pairs[q].i)] = late_[block_of(in_.pairs[q].j)] = 1;
+    const bool has_leftovers = leftovers < in_.pairs.size();
     // Small models run on one thread: a barrier costs more than their whole step.
     const bool parallel = n + in_.pairs.size() > 4096;
 #pragma omp parallel if (parallel)
@@ -101,34 +116,48 @@ public:
       const int tid = omp_get_thread_num();
       // Even blocks, then odd blocks: a block's pairs write to its own and the next block.
       // An even block first clears the loads of both, which no other even block touches.
-      for (size_t parity = 0; parity < 2; ++parity) {
+      // Blocks are handed out dynamically: a thread the system preempts holds up no more than
+      // one block.
 #pragma omp for schedule(dynamic, 1)
-        for (size_t b = parity; b < blocks; b += 2) {
-          if (parity == 0)
-            clear_loads(in_.block_begin[b], in_.block_begin[std::min(b + 2, blocks)]);
-          Vec3 load = Vec3::Zero();
-          ContactEnergy energy;
-          for (uint32_t q = in_.block_pairs[b]; q < in_.block_pairs[b + 1]; ++q)
-            pair_update(q, tid, load, energy);
-          block_gouge_load_[b] = load;
-          if constexpr (Tracked) block_energy_[b] = energy;
-        }
+      for (size_t b = 0; b < blocks; b += 2) update_block(b, true, tid);
+#pragma omp for schedule(dynamic, 1)
+      for (size_t task = 0; task <= blocks / 2; ++task) {
+        const size_t b = 2 * task - 1; // the odd block of this task
+        if (task > 0) update_block(b, false, tid);
+        for (size_t c : {b, b + 1})
+          if (c < blocks && !late_[c]) integrate(c); // (b wraps around for task 0)
       }
       if (has_leftovers) {
 #pragma omp single
-        for (size_t q = in_.block_pairs.back(); q < in_.pairs.size(); ++q)
-          pair_update(static_cast<uint32_t>(q), tid, leftover_gouge_load_, leftover_energy_);
-      }
-      // Chunks of a fixed size, handed out dynamically: a thread the system preempts holds
-      // up no more than one chunk.
+        update_leftovers(tid);
 #pragma omp for schedule(dynamic, 1)
-      for (size_t a = 0; a < n; a += chunk) integrate(a, std::min(n, a + chunk));
+        for (size_t b = 0; b < blocks; ++b)
+          if (late_[b]) integrate(b);
+      }
     }
     finish();
     free_fragments();
   }
 
 private:
+  // The pairs of block b; first, when clear, the loads of its particles and the next block's.
+  RJ_HOT_LOOP void update_block(size_t b, bool clear, int tid) {
+    const size_t blocks = in_.block_begin.size() - 1;
+    if (clear) clear_loads(in_.block_begin[b], in_.block_begin[std::min(b + 2, blocks)]);
+    Vec3 load = Vec3::Zero();
+    ContactEnergy energy;
+    for (uint32_t q = in_.block_pairs[b]; q < in_.block_pairs[b + 1]; ++q)
+      pair_update(q, tid, load, energy);
+    block_gouge_load_[b] = load;
+    if constexpr (Tracked) block_energy_[b] = energy;
+  }
+
+  // The pairs that reach beyond the next block, one after the other.
+  RJ_HOT_LOOP void update_leftovers(int tid) {
+    for (size_t q = in_.block_pairs.back(); q < in_.pairs.size(); ++q)
+      pair_update(static_cast<uint32_t>(q), tid, leftover_gouge_load_, leftover_energy_);
+  }
+
   // Loads of particles [a, b) before any contact acts: gravity and applied loads.
   void clear_loads(uint32_t a, uint32_t b) {
     const bool has_gravity = !m_.gravity.isZero(0.0);
@@ -358,9 +387,10 @@ private:
     p_.t[k] -= kin.arm_j * kin.normal_cross(c.force);
   }
 
-  // Particles [a, b): wall contacts (found from the first by search, so each particle's are
-  // added in list order), then the motion.
-  void integrate(size_t a, size_t b) {
+  // The particles of a block: wall contacts (found from the first by search, so each
+  // particle's are added in list order), then the motion.
+  RJ_HOT_LOOP void integrate(size_t block) {
+    const size_t a = in_.block_begin[block], b = in_.block_begin[block + 1];
     auto& wc = in_.wall_contacts;
     auto c = std::lower_bound(wc.begin(), wc.end(), static_cast<uint32_t>(a),
                               [](const WallContact& w, uint32_t k) { return w.particle < k; });
@@ -398,7 +428,7 @@ private:
         energy.kinetic +=
             0.5 * (p_.mass[k] * p_.v[k].squaredNorm() + p_.inertia[k] * p_.w[k].squaredNorm());
     }
-    if constexpr (Tracked) chunk_energy_[a / chunk] = energy;
+    if constexpr (Tracked) motion_energy_[block] = energy;
   }
 
   // Gravity on particle k's true mass (N).
@@ -407,14 +437,14 @@ private:
     return mat_.density * 4.0 / 3.0 * std::numbers::pi * r * r * r * m_.gravity;
   }
 
-  // Adds the step to the energy budget: the sums in block and chunk order, so the same
+  // Adds the step to the energy budget: the sums in block order, so the same
   // whatever the thread count; the walls' work from their forces and the velocities that move
   // them this step.
   void account_energy() {
     ContactEnergy contacts = leftover_energy_;
     for (const ContactEnergy& b : block_energy_) contacts += b;
     double kinetic = 0.0, damped = 0.0, work = 0.0;
-    for (const MotionEnergy& c : chunk_energy_) {
+    for (const MotionEnergy& c : motion_energy_) {
       contacts += c.walls;
       kinetic += c.kinetic;
       damped += c.damped;
@@ -580,10 +610,11 @@ private:
   const bool frames_;                  // damping in the bond clusters' frames (a jointed specimen)
   std::vector<Vec3> block_gouge_load_; // by block of particles
   Vec3 leftover_gouge_load_ = Vec3::Zero();
-  // Energy of the step, when Tracked: by block of pairs, by chunk of particles.
+  // Energy of the step, when Tracked: by block, of the pairs and of the motion.
   std::vector<ContactEnergy> block_energy_;
   ContactEnergy leftover_energy_;
-  std::vector<MotionEnergy> chunk_energy_;
+  std::vector<MotionEnergy> motion_energy_;
+  std::vector<uint8_t> late_;                        // by block: moved after the leftover pairs
   std::vector<std::pair<Vec3, Vec3>> loaded_before_; // v and w of the loaded particles
   std::vector<std::vector<BrokenBond>> broken_, broken_joints_;
 };
