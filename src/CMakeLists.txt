@@ -55,6 +55,6 @@ target_link_libraries(rj_surface PRIVATE CGAL::CGAL)
 add_library(rockjoint INTERFACE)
 target_link_libraries(rockjoint INTERFACE rj_post)
 target_compile_definitions(rockjoint INTERFACE RJ_VERSION="${PROJECT_VERSION}")
-# The solver's hot loops are also compiled for AVX2 and FMA (solve/instruction_sets.hpp); without
+# The solver's hot loops are also compiled for AVX2 (solve/instruction_sets.hpp); without
 # contractions into FMA, so that clone computes what the baseline does, bit for bit.
 set_source_files_properties(solve/cycle.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
