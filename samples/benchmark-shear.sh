@@ -16,13 +16,7 @@ bin=build/bin
 command -v /usr/bin/time > /dev/null || { apt-get install -y --no-install-recommends time; }
 mkdir -p "$out"
 
-if [ ! -f "$out/specimen.vtp" ]; then
-  $bin/rj-import --synthetic sawtooth --angle 15deg --wavelength 20mm --size 120mm,60mm \
-    --resolution 1mm -o "$out/sawtooth.vtp" --report "$out/sawtooth.json"
-  $bin/rj-specimen --shape box --size 110mm,55mm,55mm --rmin 1mm --seed 1 \
-    --material samples/calibration/granite-calibrated-rmin1mm.ini --joint "$out/sawtooth.vtp" \
-    -o "$out/specimen.vtp" --summary "$out/specimen.json"
-fi
+bash samples/benchmark-specimen.sh "$out"
 grep -o '"particles": [0-9]*' "$out/specimen.json"
 
 times=()

@@ -12,13 +12,7 @@ stress=${2:-5MPa}
 bin=build/bin
 [ -x $bin/rj-shear ] || bash scripts/build.sh
 mkdir -p "$out"
-if [ ! -f "$out/specimen.vtp" ]; then
-  $bin/rj-import --synthetic sawtooth --angle 15deg --wavelength 20mm --size 120mm,60mm \
-    --resolution 1mm -o "$out/sawtooth.vtp" --report "$out/sawtooth.json"
-  $bin/rj-specimen --shape box --size 110mm,55mm,55mm --rmin 1mm --seed 1 \
-    --material samples/calibration/granite-calibrated-rmin1mm.ini --joint "$out/sawtooth.vtp" \
-    -o "$out/specimen.vtp" --summary "$out/specimen.json"
-fi
+bash samples/benchmark-specimen.sh "$out"
 field() { grep -o "\"$2\": [0-9.e+-]*" "$1/summary.json" | awk '{print $2}'; }
 rm -rf "$out/default"
 $bin/rj-shear "$out/specimen.vtp" --normal-stress "$stress" --shear-displacement 1mm --rows 100 \
