@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "detect/neighbor_pairs.hpp"
 #include "joint/joint_surface.hpp"
@@ -38,6 +39,11 @@ void reorder_particles(Model& m, double cell) {
     b.j = new_index[b.j];
     if (b.i > b.j) b.swap_ends();
   }
+  // The pair loop meets the bonds in the pairs' (i, j) order: held in that order, they stream
+  // through the cache instead of being fetched from wherever the last numbering left them.
+  std::sort(m.bonds.begin(), m.bonds.end(), [](const ParallelBond& x, const ParallelBond& y) {
+    return std::tie(x.i, x.j) < std::tie(y.i, y.j);
+  });
   for (SmoothJoint& sj : m.smooth_joints) {
     sj.i = new_index[sj.i];
     sj.j = new_index[sj.j];

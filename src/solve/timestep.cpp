@@ -39,14 +39,14 @@ Stiffness particle_stiffness(const Model& m) {
     }
     const double kn = c.normal_stiffness(p.r[q.i], p.r[q.j]);
     add_pair(q.i, q.j, kn, kn / c.stiffness_ratio);
-  }
-  for (const ParallelBond& b : m.bonds) {
-    if (!b.intact()) continue;
-    const BondSection sec(m.material.bond, p.r[b.i], p.r[b.j]);
-    add_pair(b.i, b.j, sec.kn * sec.area, sec.ks * sec.area);
+    // Every bond is a pair: summed in the pairs' order, the stiffnesses do not depend on the
+    // order the bonds are stored in (the neighbour build sorts them).
+    if (q.bond < 0 || !m.bonds[q.bond].intact()) continue;
+    const BondSection sec(m.material.bond, p.r[q.i], p.r[q.j]);
+    add_pair(q.i, q.j, sec.kn * sec.area, sec.ks * sec.area);
     const double bend = sec.kn * sec.inertia + sec.ks * sec.polar;
-    s.rot[b.i] += bend;
-    s.rot[b.j] += bend;
+    s.rot[q.i] += bend;
+    s.rot[q.j] += bend;
   }
   for (const WallContact& w : in.wall_contacts) {
     const double kn = c.wall_normal_stiffness(p.r[w.particle]);
