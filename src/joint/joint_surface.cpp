@@ -6,9 +6,15 @@
 #include <stdexcept>
 
 namespace rj {
+namespace {
+// Each smooth joint looks up two heights per step: a grid of 2 cells per triangle (instead of
+// the locator's 0.5) lists about 4 candidates per cell instead of 8 on a regular
+// triangulation, for about 50 bytes per triangle.
+constexpr double cells_per_triangle = 2.0;
+} // namespace
 
 JointSurface::JointSurface(TriangleMesh placed)
-    : mesh(std::move(placed)), locator(mesh), bounds_(mesh.bounds()) {
+    : mesh(std::move(placed)), locator(mesh, cells_per_triangle), bounds_(mesh.bounds()) {
   if (mesh.triangle_count() == 0) throw std::invalid_argument("the joint surface has no triangles");
 }
 

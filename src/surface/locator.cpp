@@ -80,16 +80,6 @@ SurfaceLocator::SurfaceLocator(const TriangleMesh& mesh, double cells_per_triang
   }
 }
 
-size_t SurfaceLocator::cell_x(double x) const {
-  const double c = std::floor((x - x0_) / cell_);
-  return c <= 0 ? 0 : std::min(nx_ - 1, static_cast<size_t>(c));
-}
-
-size_t SurfaceLocator::cell_y(double y) const {
-  const double c = std::floor((y - y0_) / cell_);
-  return c <= 0 ? 0 : std::min(ny_ - 1, static_cast<size_t>(c));
-}
-
 bool SurfaceLocator::plan_contains(uint32_t t, double x, double y, double& z) const {
   const PlanTriangle& p = plan_[t];
   if (p.inv_det == 0.0) return false;

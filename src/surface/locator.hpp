@@ -14,6 +14,8 @@
 // The locator keeps a reference to the mesh: the mesh must outlive it and stay unchanged.
 // All queries are const and thread-safe.
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -77,8 +79,13 @@ private:
     Eigen::Vector3d up;  // unit normal, oriented upwards
   };
   std::vector<PlanTriangle> plan_;
-  size_t cell_x(double x) const;
-  size_t cell_y(double y) const;
+  // In the header so that the queries inline them (two per height looked up).
+  size_t cell_x(double x) const { return cell_index(x - x0_, nx_); }
+  size_t cell_y(double y) const { return cell_index(y - y0_, ny_); }
+  size_t cell_index(double offset, size_t cells) const {
+    const double c = std::floor(offset / cell_);
+    return c <= 0 ? 0 : std::min(cells - 1, static_cast<size_t>(c));
+  }
   // Height and hit test for one triangle in plan; false when (x, y) is outside it.
   bool plan_contains(uint32_t t, double x, double y, double& z) const;
   bool segment_hits(uint32_t t, const Eigen::Vector3d& a, const Eigen::Vector3d& d,
