@@ -56,5 +56,8 @@ add_library(rockjoint INTERFACE)
 target_link_libraries(rockjoint INTERFACE rj_post)
 target_compile_definitions(rockjoint INTERFACE RJ_VERSION="${PROJECT_VERSION}")
 # The solver's hot loops are also compiled for AVX2 (solve/instruction_sets.hpp); without
-# contractions into FMA, so that clone computes what the baseline does, bit for bit.
-set_source_files_properties(solve/cycle.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# contractions into FMA, so that clone computes what the baseline does, bit for bit. Without
+# errno from sqrt (which changes no result), the bonded pairs' lanes take it as one
+# instruction (contact/bonded_pair_lanes.hpp).
+set_source_files_properties(solve/cycle.cpp PROPERTIES COMPILE_OPTIONS
+                            "-ffp-contract=off;-fno-math-errno;-Wno-psabi")

@@ -19,6 +19,10 @@ foreach(src ${RJ_TESTS})
                        ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
 
+# The lanes of the bonded pairs against the scalar models, compiled as solve/cycle.cpp is.
+set_source_files_properties(test_bonded_pair_lanes.cpp PROPERTIES COMPILE_OPTIONS
+                            "-ffp-contract=off;-fno-math-errno;-Wno-psabi")
+
 # Script tests: the tools as a user runs them, with signals.
 add_test(NAME KillResume.Kill9AndSigtermThenResumeGiveTheUninterruptedFiles
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/kill-resume.sh ${CMAKE_BINARY_DIR}/bin

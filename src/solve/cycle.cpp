@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "contact/bonded_pair_lanes.hpp"
 #include "joint/joint_surface.hpp"
 #include "solve/clusters.hpp"
 #include "solve/instruction_sets.hpp"
@@ -76,6 +77,7 @@ public:
         joint_area_factor_(std::numbers::pi * m.material.bond.radius_multiplier *
                            m.material.bond.radius_multiplier),
         tan_dilation_(std::tan(m.material.smooth_joint.dilation_angle)),
+        tan_bond_friction_(std::tan(m.material.bond.friction_angle)),
         walls_passed_stress_(10.0 *
                              std::max(m.material.bond.tensile_mean, m.material.bond.shear_mean)),
         frames_(m.joint != nullptr),
@@ -146,8 +148,36 @@ private:
     if (clear) clear_loads(in_.block_begin[b], in_.block_begin[std::min(b + 2, blocks)]);
     Vec3 load = Vec3::Zero();
     ContactEnergy energy;
-    for (uint32_t q = in_.block_pairs[b]; q < in_.block_pairs[b + 1]; ++q)
-      pair_update(q, tid, load, energy);
+    const uint32_t first = in_.block_pairs[b], end = in_.block_pairs[b + 1];
+    if constexpr (Tracked) {
+      for (uint32_t q = first; q < end; ++q) pair_update(q, tid, load, energy);
+    } else {
+      // Intact bonded pairs go four at a time through the lanes. A pair that loads its
+      // particles otherwise (a touching unbonded pair, a smooth joint) first lets the pairs
+      // waiting for lanes go one by one, so every particle's loads are summed in the order of
+      // the pairs, as the scalar loop sums them: the same bits.
+      uint32_t waiting[lanes::width];
+      int n = 0;
+      for (uint32_t q = first; q < end; ++q) {
+        const Pair& pair = in_.pairs[q];
+        if (pair.joint < 0 && pair.bond >= 0 && m_.bonds[pair.bond].intact()) {
+          waiting[n++] = q;
+          if (n == lanes::width) {
+            bonded_lanes(waiting, tid);
+            n = 0;
+          }
+          continue;
+        }
+        if (pair.joint < 0 && !touching(pair.i, pair.j)) {
+          in_.contacts[q].shear_force.setZero();
+          continue;
+        }
+        for (int l = 0; l < n; ++l) pair_update(waiting[l], tid, load, energy);
+        n = 0;
+        pair_update(q, tid, load, energy);
+      }
+      for (int l = 0; l < n; ++l) pair_update(waiting[l], tid, load, energy);
+    }
     block_gouge_load_[b] = load;
     if constexpr (Tracked) block_energy_[b] = energy;
   }
@@ -188,13 +218,9 @@ private:
     }
     ParallelBond* bond = pair.bond >= 0 ? &m_.bonds[pair.bond] : nullptr;
     if (bond && !bond->intact()) bond = nullptr;
-    if (!bond) {
-      // Most unbonded pairs in the list are not touching: test that first.
-      const double reach = p_.r[i] + p_.r[j];
-      if ((p_.x[j] - p_.x[i]).squaredNorm() >= reach * reach) {
-        in_.contacts[q].shear_force.setZero();
-        return;
-      }
+    if (!bond && !touching(i, j)) { // most unbonded pairs in the list are not touching
+      in_.contacts[q].shear_force.setZero();
+      return;
     }
     const ContactKinematics k = sphere_kinematics(p_.x[i], p_.r[i], p_.v[i], p_.w[i], p_.x[j],
                                                   p_.r[j], p_.v[j], p_.w[j], dt_);
@@ -223,6 +249,69 @@ private:
     const Vec3 nf = k.normal_cross(force);
     p_.t[j] += moment - k.arm_j * nf;
     p_.t[i] -= moment + k.arm_i * nf;
+  }
+
+  bool touching(uint32_t i, uint32_t j) const {
+    const double reach = p_.r[i] + p_.r[j];
+    return (p_.x[j] - p_.x[i]).squaredNorm() < reach * reach;
+  }
+
+  // Four intact bonded pairs (ordinary contacts with a parallel bond) at once, pair_update's
+  // work lane by lane; the loads are added pair after pair in the pairs' order.
+  void bonded_lanes(const uint32_t* pairs, int tid) {
+    using namespace lanes;
+    Lane3 xi, vi, wi, xj, vj, wj, contact_shear;
+    Lane ri, rj;
+    BondState bond;
+    auto put = [](Lane3& to, int l, const Vec3& v) {
+      to.x[l] = v.x();
+      to.y[l] = v.y();
+      to.z[l] = v.z();
+    };
+    for (int l = 0; l < width; ++l) {
+      const Pair& pair = in_.pairs[pairs[l]];
+      const uint32_t i = pair.i, j = pair.j;
+      put(xi, l, p_.x[i]), put(vi, l, p_.v[i]), put(wi, l, p_.w[i]), ri[l] = p_.r[i];
+      put(xj, l, p_.x[j]), put(vj, l, p_.v[j]), put(wj, l, p_.w[j]), rj[l] = p_.r[j];
+      put(contact_shear, l, in_.contacts[pairs[l]].shear_force);
+      const ParallelBond& b = m_.bonds[pair.bond];
+      bond.normal_force[l] = b.normal_force, bond.twist_moment[l] = b.twist_moment;
+      put(bond.shear_force, l, b.shear_force), put(bond.bending_moment, l, b.bending_moment);
+      bond.tensile_strength[l] = b.tensile_strength, bond.shear_strength[l] = b.shear_strength;
+    }
+    const Lane dt = splat(dt_);
+    const Kinematics k = sphere_kinematics(xi, ri, vi, wi, xj, rj, vj, wj, dt);
+    const Lane inv_rsum = 1.0 / (ri + rj), rmin = min(ri, rj);
+    const Lane kn = std::numbers::pi * rmin * rmin * mat_.contact.modulus * inv_rsum;
+    const Lane3 contact =
+        linear_contact(k, kn, kn * contact_inv_ratio_, mat_.contact.friction, dt, contact_shear);
+    const Section section(mat_.bond.radius_multiplier, mat_.bond.modulus, rmin, inv_rsum,
+                          bond_inv_ratio_);
+    const BondLoad load =
+        parallel_bond(k, section, tan_bond_friction_, mat_.bond.coulomb, dt, bond);
+    const Lane3 force = contact + load.force;
+    const Lane3 nf = k.normal_cross(force);
+    const Lane3 on_j = load.moment - k.arm_j * nf, on_i = load.moment + k.arm_i * nf;
+    auto get = [](const Lane3& from, int l) { return Vec3(from.x[l], from.y[l], from.z[l]); };
+    for (int l = 0; l < width; ++l) {
+      const Pair& pair = in_.pairs[pairs[l]];
+      const uint32_t i = pair.i, j = pair.j;
+      in_.contacts[pairs[l]].shear_force = get(contact_shear, l);
+      ParallelBond& b = m_.bonds[pair.bond];
+      b.normal_force = bond.normal_force[l], b.twist_moment = bond.twist_moment[l];
+      b.shear_force = get(bond.shear_force, l), b.bending_moment = get(bond.bending_moment, l);
+      if (load.tension[l] | load.shear[l]) {
+        b.broken = load.tension[l] ? CrackMode::tension : CrackMode::shear;
+        const Vec3 normal = get(k.normal, l);
+        broken_[tid].push_back(
+            {static_cast<uint32_t>(pair.bond), Vec3(p_.x[i] + k.arm_i[l] * normal), normal});
+      }
+      const Vec3 f = get(force, l);
+      p_.f[j] += f;
+      p_.f[i] -= f;
+      p_.t[j] += get(on_j, l);
+      p_.t[i] -= get(on_i, l);
+    }
   }
 
   // Whether particle k belongs to a fragment too small to carry a wall: fewer grains (by mass)
@@ -604,6 +693,7 @@ private:
   const double contact_inv_ratio_, bond_inv_ratio_;
   const double joint_area_factor_; // smooth-joint area / min(R1,R2)^2
   const double tan_dilation_;      // tan(psi) of the smooth joints
+  const double tan_bond_friction_; // tan(phi) of the Coulomb bonds
   // Pa: a joint whose walls' overlap would press with more than ten times the cement's
   // strength has walls that passed through each other, not walls in contact
   const double walls_passed_stress_;
