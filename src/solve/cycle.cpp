@@ -1,9 +1,11 @@
 #include "solve/cycle.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 #include <omp.h>
+#include <thread>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -113,23 +115,36 @@ public:
     const bool has_leftovers = leftovers < in_.pairs.size();
     // Small models run on one thread: a barrier costs more than their whole step.
     const bool parallel = n + in_.pairs.size() > 4096;
+    // Even blocks, then odd blocks: a block's pairs write to its own and the next block, and
+    // an even block first clears the loads of both, which no other even block touches. An odd
+    // block waits only for the even blocks on either side of it, not for the whole even pass:
+    // with a box of ten layers a pass is five blocks, and at a barrier between the passes one
+    // of two threads would wait for a third of a pass. The loads are summed in the same order
+    // either way (each block's even pairs before its odd ones), so the step does not depend
+    // on which thread ran what.
+    const size_t evens = (blocks + 1) / 2, tasks = evens + blocks / 2 + 1;
+    std::vector<std::atomic<uint8_t>> even_done(evens);
+    std::atomic<size_t> next_task{0};
 #pragma omp parallel if (parallel)
     {
       const int tid = omp_get_thread_num();
-      // Even blocks, then odd blocks: a block's pairs write to its own and the next block.
-      // An even block first clears the loads of both, which no other even block touches.
-      // Blocks are handed out dynamically: a thread the system preempts holds up no more than
-      // one block.
-#pragma omp for schedule(dynamic, 1)
-      for (size_t b = 0; b < blocks; b += 2) update_block(b, true, tid);
-#pragma omp for schedule(dynamic, 1)
-      for (size_t task = 0; task <= blocks / 2; ++task) {
-        const size_t b = 2 * task - 1; // the odd block of this task
+      // Tasks are handed out in order, so every even block is being run by the time an odd
+      // one waits for it; a thread the system preempts holds up no more than one block.
+      for (size_t k; (k = next_task.fetch_add(1, std::memory_order_relaxed)) < tasks;) {
+        if (k < evens) {
+          update_block(2 * k, true, tid);
+          even_done[k].store(1, std::memory_order_release);
+          continue;
+        }
+        const size_t task = k - evens, b = 2 * task - 1; // the odd block (b wraps for task 0)
+        if (task > 0) wait_for(even_done[task - 1]);
+        if (task < evens) wait_for(even_done[task]);
         if (task > 0) update_block(b, false, tid);
         for (size_t c : {b, b + 1})
-          if (c < blocks && !late_[c]) integrate(c); // (b wraps around for task 0)
+          if (c < blocks && !late_[c]) integrate(c);
       }
       if (has_leftovers) {
+#pragma omp barrier
 #pragma omp single
         update_leftovers(tid);
 #pragma omp for schedule(dynamic, 1)
@@ -142,6 +157,13 @@ public:
   }
 
 private:
+  // Spins until another thread has finished an even block (a few microseconds at most), and
+  // yields the core if that thread has been preempted.
+  static void wait_for(const std::atomic<uint8_t>& done) {
+    for (int spins = 0; !done.load(std::memory_order_acquire); ++spins)
+      if (spins > 1000) std::this_thread::yield();
+  }
+
   // The pairs of block b; first, when clear, the loads of its particles and the next block's.
   RJ_HOT_LOOP void update_block(size_t b, bool clear, int tid) {
     const size_t blocks = in_.block_begin.size() - 1;
