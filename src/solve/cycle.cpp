@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <omp.h>
 #include <thread>
@@ -509,6 +510,14 @@ private:
     MotionEnergy energy;
     ContactEnergy* const e = Tracked ? &energy.walls : nullptr;
     for (size_t k = a; k < b; ++k) {
+      if constexpr (!Tracked) {
+        if (k + lanes::width <= b && (c == wc.end() || c->particle >= k + lanes::width) &&
+            !((p_.flags[k] | p_.flags[k + 1] | p_.flags[k + 2] | p_.flags[k + 3]) & fixed_motion)) {
+          move_four(k, alpha);
+          k += lanes::width - 1;
+          continue;
+        }
+      }
       for (; c != wc.end() && c->particle == k; ++c) wall_update(*c, e);
       if (p_.flags[k] & fixed_motion) {
         // Prescribed motion does work against the loads that resist it.
@@ -540,6 +549,45 @@ private:
             0.5 * (p_.mass[k] * p_.v[k].squaredNorm() + p_.inertia[k] * p_.w[k].squaredNorm());
     }
     if constexpr (Tracked) motion_energy_[block] = energy;
+  }
+
+  // The motion of integrate() for particles k to k + 3, when no wall touches them and none
+  // has its motion prescribed, on their twelve coordinates at once: a vector array holds each
+  // particle's x, y, z after one another, so four particles' are three lanes, and each
+  // particle's dt/m and dt/I is spread over its three coordinates. Each coordinate takes the
+  // operations the scalar loop gives it, in the same order.
+  void move_four(size_t k, double alpha) {
+    using namespace lanes;
+    static_assert(sizeof(Vec3) == 3 * sizeof(double));
+    constexpr int n = 3; // lanes of 4 coordinates
+    auto load = [k](const std::vector<Vec3>& from, Lane(&to)[n]) {
+      std::memcpy(to, from[k].data(), sizeof(to));
+    };
+    auto store = [k](const Lane(&from)[n], std::vector<Vec3>& to) {
+      std::memcpy(to[k].data(), from, sizeof(from));
+    };
+    Lane f[n], t[n], v[n], w[n], x[n], frame[n], per_mass[n], per_inertia[n];
+    load(p_.f, f), load(p_.t, t), load(p_.v, v), load(p_.w, w), load(p_.x, x);
+    for (int e = 0; e < n * width; ++e) {
+      const size_t particle = k + e / 3;
+      per_mass[e / width][e % width] = dt_ / p_.mass[particle];
+      per_inertia[e / width][e % width] = dt_ / p_.inertia[particle];
+      const uint32_t cluster = frames_ ? in_.cluster[particle] : Interactions::no_cluster;
+      frame[e / width][e % width] =
+          cluster == Interactions::no_cluster ? 0.0 : in_.cluster_velocity[cluster][e % 3];
+    }
+    // damped(): sign(v) as arithmetic, each load's component less alpha of its magnitude.
+    auto sign = [](const Lane& u) {
+      return select(u > 0.0, splat(1.0), splat(0.0)) - select(u < 0.0, splat(1.0), splat(0.0));
+    };
+    for (int l = 0; l < n; ++l) {
+      const Lane force = f[l] - alpha * abs(f[l]) * sign(v[l] - frame[l]);
+      const Lane moment = t[l] - alpha * abs(t[l]) * sign(w[l]);
+      v[l] = v[l] + force * per_mass[l];
+      w[l] = w[l] + moment * per_inertia[l];
+      x[l] = x[l] + v[l] * dt_;
+    }
+    store(v, p_.v), store(w, p_.w), store(x, p_.x);
   }
 
   // Gravity on particle k's true mass (N).
