@@ -1,7 +1,10 @@
 // The 2-D grid locator against brute force over every triangle.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 #include "surface/locator.hpp"
@@ -81,6 +84,60 @@ TEST(SurfaceLocator, VerticesAndEdgesAreFound) {
     ASSERT_TRUE(h);
     EXPECT_NEAR(*h, mid.z(), 1e-15);
   }
+}
+
+// A hinted query answers what the grid answers, bit for bit, for points that wander over the
+// surface from triangle to triangle, and for the surface's vertices and edges.
+TEST(SurfaceLocator, HintedQueryGivesTheGridsAnswerBitForBit) {
+  const rj::TriangleMesh mesh = rough_patch();
+  const rj::SurfaceLocator where(mesh);
+  EXPECT_FALSE(where.overlaps_in_plan());
+  auto same = [&](double x, double y, uint32_t& hint) {
+    const auto grid = where.under(x, y);
+    const auto hinted = where.under(x, y, hint);
+    ASSERT_EQ(grid.has_value(), hinted.has_value()) << x << " " << y;
+    if (!grid) return;
+    EXPECT_EQ(grid->triangle, hinted->triangle);
+    EXPECT_EQ(std::bit_cast<uint64_t>(grid->z), std::bit_cast<uint64_t>(hinted->z));
+    EXPECT_EQ(grid->normal, hinted->normal);
+    EXPECT_EQ(hint, grid->triangle);
+  };
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> step(0.0, 0.05 * mm);
+  uint32_t hint = rj::SurfaceLocator::no_hint;
+  double x = 0.0, y = 0.0;
+  for (int k = 0; k < 20000; ++k) { // a walk of about 0.05 mm steps
+    x = std::clamp(x + step(rng), -9.9 * mm, 9.9 * mm);
+    y = std::clamp(y + step(rng), -5.9 * mm, 5.9 * mm);
+    same(x, y, hint);
+  }
+  for (size_t v = 0; v < mesh.vertex_count(); v += 5)
+    same(mesh.vertices[v].x(), mesh.vertices[v].y(), hint);
+  for (size_t t = 0; t < mesh.triangle_count(); t += 7) {
+    const Eigen::Vector3d mid = 0.5 * (mesh.corner(t, 0) + mesh.corner(t, 2));
+    uint32_t from_t = static_cast<uint32_t>(t);
+    same(mid.x(), mid.y(), from_t);
+  }
+}
+
+// Where two triangles overlap in plan (a fold), the hint is not trusted: the uppermost answers.
+TEST(SurfaceLocator, FoldedSurfaceIsSearchedWhateverTheHint) {
+  rj::TriangleMesh fold;
+  fold.vertices = {{0, 0, 0},   {1, 0, 0},   {0, 1, 0}, {0, 0, 0.5},
+                   {1, 0, 0.5}, {0, 1, 0.5}, {2, 0, 0}, {2, 1, 0}};
+  fold.triangles = {{0, 1, 2}, {3, 4, 5}, {1, 6, 7}};
+  const rj::SurfaceLocator where(fold);
+  EXPECT_TRUE(where.overlaps_in_plan());
+  uint32_t hint = 0; // the lower of the two
+  const auto hit = where.under(0.2, 0.2, hint);
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(hit->triangle, 1u);
+  EXPECT_DOUBLE_EQ(hit->z, 0.5);
+  // Triangles that share only an edge or a corner do not overlap.
+  rj::TriangleMesh strip;
+  strip.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0.3}, {2, 0, 0.1}};
+  strip.triangles = {{0, 1, 2}, {1, 3, 2}, {1, 4, 3}};
+  EXPECT_FALSE(rj::SurfaceLocator(strip).overlaps_in_plan());
 }
 
 TEST(SurfaceLocator, SegmentCrossingMatchesBruteForce) {

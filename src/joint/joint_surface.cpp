@@ -46,6 +46,13 @@ JointSurface::Point JointSurface::at(const Vec3& p) const noexcept {
   return {hit->z, hit->normal};
 }
 
+JointSurface::Point JointSurface::at(const Vec3& p, uint32_t& hint) const noexcept {
+  const Vec3 q = clamp_to_footprint(p);
+  const auto hit = locator.under(q.x(), q.y(), hint);
+  if (!hit) return {std::numeric_limits<double>::quiet_NaN(), Vec3::UnitZ()};
+  return {hit->z, hit->normal};
+}
+
 Vec3 JointSurface::normal_between(const Vec3& lower, const Vec3& upper) const {
   if (const auto cut = locator.crossing(lower, upper)) return cut->normal;
   const Vec3 mid = clamp_to_footprint(0.5 * (lower + upper));

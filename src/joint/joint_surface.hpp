@@ -35,6 +35,8 @@ struct JointSurface {
     Vec3 normal;
   };
   Point at(const Vec3& p) const noexcept;
+  // The same, starting from the triangle an earlier query nearby found (SurfaceLocator::under).
+  Point at(const Vec3& p, uint32_t& hint) const noexcept;
 
 private:
   // (x, y) moved inside the footprint, so that every query finds a triangle.

@@ -66,6 +66,9 @@ struct Interactions {
   bool clusters_current = false;
   std::vector<Vec3> cluster_velocity; // by label: the cluster's mean velocity this step (m/s)
   std::vector<double> cluster_mass;   // by label (kg); scratch of the same sums
+  // By smooth joint, two each: the triangles of the joint surface last found under its lower
+  // and its upper wall (never saved: any value is only where the next look-up starts).
+  std::vector<uint32_t> joint_wall_triangles;
 };
 
 struct Model {

@@ -91,6 +91,8 @@ public:
   void run() {
     const size_t n = p_.size();
     if (frames_) cluster_velocities();
+    if (in_.joint_wall_triangles.size() != 2 * m_.smooth_joints.size())
+      in_.joint_wall_triangles.assign(2 * m_.smooth_joints.size(), SurfaceLocator::no_hint);
     const size_t blocks = in_.block_begin.size() - 1;
     if constexpr (Tracked) {
       block_energy_.assign(blocks, ContactEnergy{});
@@ -451,7 +453,9 @@ private:
     // The contact point divides the centre line as the surface did at insertion.
     const double di = p_.joint_distance[i], dj = p_.joint_distance[j];
     const Vec3 c = p_.x[i] + (di + dj > 0.0 ? di / (di + dj) : 0.5) * d;
-    const JointSurface::Point wall_lo = m_.joint->at(c - u_lo), wall_up = m_.joint->at(c - u_up);
+    uint32_t* const found = &in_.joint_wall_triangles[2 * static_cast<size_t>(pair.joint)];
+    const JointSurface::Point wall_lo = m_.joint->at(c - u_lo, found[0]),
+                              wall_up = m_.joint->at(c - u_up, found[1]);
     if (!std::isfinite(wall_lo.z) || !std::isfinite(wall_up.z)) { // over a hole: no walls
       sj.separate();
       return;

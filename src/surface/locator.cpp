@@ -78,9 +78,49 @@ SurfaceLocator::SurfaceLocator(const TriangleMesh& mesh, double cells_per_triang
         z_high_[c] = std::max(z_high_[c], std::nextafter(static_cast<float>(hi), INFINITY));
       }
   }
+  overlaps_in_plan_ = find_overlaps_in_plan();
 }
 
-bool SurfaceLocator::plan_contains(uint32_t t, double x, double y, double& z) const {
+// Separating axes of two triangles in plan: their interiors are disjoint when, along the normal
+// of one of their six edges, their extents overlap by no more than a rounding's width
+// (triangles that share an edge or a corner touch along such a normal).
+bool SurfaceLocator::triangles_overlap_in_plan(uint32_t a, uint32_t b) const {
+  const Eigen::Vector2d pa[3] = {mesh_.corner(a, 0).head<2>(), mesh_.corner(a, 1).head<2>(),
+                                 mesh_.corner(a, 2).head<2>()};
+  const Eigen::Vector2d pb[3] = {mesh_.corner(b, 0).head<2>(), mesh_.corner(b, 1).head<2>(),
+                                 mesh_.corner(b, 2).head<2>()};
+  double size = 0.0;
+  for (int k = 0; k < 3; ++k)
+    size = std::max({size, (pa[k] - pa[(k + 1) % 3]).norm(), (pb[k] - pb[(k + 1) % 3]).norm()});
+  for (const Eigen::Vector2d* tri : {pa, pb})
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d edge = tri[(k + 1) % 3] - tri[k];
+      const Eigen::Vector2d axis(-edge.y(), edge.x());
+      double lo_a = INFINITY, hi_a = -INFINITY, lo_b = INFINITY, hi_b = -INFINITY;
+      for (int c = 0; c < 3; ++c) {
+        lo_a = std::min(lo_a, axis.dot(pa[c])), hi_a = std::max(hi_a, axis.dot(pa[c]));
+        lo_b = std::min(lo_b, axis.dot(pb[c])), hi_b = std::max(hi_b, axis.dot(pb[c]));
+      }
+      if (std::min(hi_a, hi_b) - std::max(lo_a, lo_b) <= 1e-9 * axis.norm() * size) return false;
+    }
+  return true;
+}
+
+// Every pair of triangles listed in one cell (any two that overlap share a cell).
+bool SurfaceLocator::find_overlaps_in_plan() const {
+  for (size_t c = 0; c + 1 < start_.size(); ++c)
+    for (uint32_t k = start_[c]; k < start_[c + 1]; ++k) {
+      if (plan_[items_[k]].inv_det == 0.0) continue;
+      for (uint32_t l = k + 1; l < start_[c + 1]; ++l)
+        if (plan_[items_[l]].inv_det != 0.0 && triangles_overlap_in_plan(items_[k], items_[l]))
+          return true;
+    }
+  return false;
+}
+
+// Inlined into the queries: two per smooth joint and step, over about four candidates each.
+[[gnu::always_inline]] inline bool SurfaceLocator::plan_contains(uint32_t t, double x, double y,
+                                                                 double& z) const {
   const PlanTriangle& p = plan_[t];
   if (p.inv_det == 0.0) return false;
   const double dx = x - p.ax, dy = y - p.ay;
@@ -110,6 +150,24 @@ std::optional<SurfaceLocator::PointHit> SurfaceLocator::under(double x, double y
   }
   if (best) best->normal = upward_normal(best->triangle);
   return best;
+}
+
+std::optional<SurfaceLocator::PointHit> SurfaceLocator::under(double x, double y,
+                                                              uint32_t& hint) const {
+  if (!overlaps_in_plan_ && hint < plan_.size()) {
+    // plan_contains() with a margin: the same arithmetic, so the same height.
+    const PlanTriangle& p = plan_[hint];
+    constexpr double inside = 1e-6;
+    const double dx = x - p.ax, dy = y - p.ay;
+    const double l1 = (dx * p.cy_ay - p.cx_ax * dy) * p.inv_det;
+    const double l2 = (p.bx_ax * dy - dx * p.by_ay) * p.inv_det;
+    const double l0 = 1.0 - l1 - l2;
+    if (p.inv_det != 0.0 && l0 >= inside && l1 >= inside && l2 >= inside)
+      return PointHit{hint, p.az + l1 * p.bz_az + l2 * p.cz_az, p.up};
+  }
+  auto hit = under(x, y);
+  if (hit) hint = hit->triangle;
+  return hit;
 }
 
 std::optional<double> SurfaceLocator::height(double x, double y) const {

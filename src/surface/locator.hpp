@@ -38,6 +38,15 @@ public:
   // the triangle's size); std::nullopt outside the surface or over a hole. Triangles standing
   // vertically (zero area in plan) never answer: they define no height.
   std::optional<PointHit> under(double x, double y) const;
+  // The same answer, first trying the triangle that an earlier query of a point nearby found
+  // (hint, which this updates; start from no_hint). When no two triangles overlap in plan, a
+  // point well inside that triangle (every barycentric coordinate at least 1e-6) lies in no
+  // other, so the grid is not searched: the smooth joints ask for the walls under points that
+  // move by a fraction of a grain per thousand steps.
+  static constexpr uint32_t no_hint = UINT32_MAX;
+  std::optional<PointHit> under(double x, double y, uint32_t& hint) const;
+  // Whether the interiors of two triangles overlap in plan (a fold or an overhang).
+  bool overlaps_in_plan() const { return overlaps_in_plan_; }
   std::optional<double> height(double x, double y) const;
   // p.z − z(p.x, p.y): positive above the surface (upper block), negative below; NaN where the
   // surface does not extend.
@@ -79,6 +88,9 @@ private:
     Eigen::Vector3d up;  // unit normal, oriented upwards
   };
   std::vector<PlanTriangle> plan_;
+  bool overlaps_in_plan_ = false;
+  bool triangles_overlap_in_plan(uint32_t a, uint32_t b) const;
+  bool find_overlaps_in_plan() const;
   // In the header so that the queries inline them (two per height looked up).
   size_t cell_x(double x) const { return cell_index(x - x0_, nx_); }
   size_t cell_y(double y) const { return cell_index(y - y0_, ny_); }
