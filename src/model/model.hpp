@@ -63,6 +63,7 @@ struct Interactions {
   // for a grain on its own; rebuilt when the bonds change or the particles are renumbered.
   static constexpr uint32_t no_cluster = UINT32_MAX;
   std::vector<uint32_t> cluster;
+  std::vector<uint32_t> cluster_labels; // the labels in use, increasing
   bool clusters_current = false;
   std::vector<Vec3> cluster_velocity; // by label: the cluster's mean velocity this step (m/s)
   std::vector<double> cluster_mass;   // by label (kg); scratch of the same sums

@@ -29,9 +29,13 @@ void label_clusters(Model& m) {
       parent[a] = c;
   }
   std::vector<uint32_t>& cluster = m.interactions.cluster;
+  std::vector<uint32_t>& labels = m.interactions.cluster_labels;
   cluster.resize(n);
-  for (uint32_t k = 0; k < n; ++k)
+  labels.clear();
+  for (uint32_t k = 0; k < n; ++k) {
     cluster[k] = bonded[k] ? root(parent, k) : Interactions::no_cluster;
+    if (cluster[k] == k) labels.push_back(k);
+  }
   m.interactions.clusters_current = true;
 }
 

@@ -7,7 +7,8 @@
 namespace rj {
 
 // Labels every particle with its cluster (the cluster's lowest particle index) in
-// m.interactions.cluster, or Interactions::no_cluster for a grain without intact bonds.
+// m.interactions.cluster, or Interactions::no_cluster for a grain without intact bonds; and
+// the labels in use, in increasing order, in m.interactions.cluster_labels.
 void label_clusters(Model& m);
 
 } // namespace rj

@@ -683,16 +683,22 @@ private:
   void cluster_velocities() {
     if (!in_.clusters_current) label_clusters(m_);
     std::vector<Vec3>& momentum = in_.cluster_velocity;
-    momentum.assign(p_.size(), Vec3::Zero());
     std::vector<double>& mass = in_.cluster_mass;
-    mass.assign(p_.size(), 0.0);
+    // By label; only the labels in use are cleared and read (a handful: the blocks and their
+    // fragments), not one entry per particle.
+    momentum.resize(p_.size());
+    mass.resize(p_.size());
+    for (uint32_t c : in_.cluster_labels) {
+      momentum[c].setZero();
+      mass[c] = 0.0;
+    }
     for (size_t k = 0; k < p_.size(); ++k) {
       const uint32_t c = in_.cluster[k];
       if (c == Interactions::no_cluster) continue;
       momentum[c] += p_.mass[k] * p_.v[k];
       mass[c] += p_.mass[k];
     }
-    for (size_t c = 0; c < p_.size(); ++c)
+    for (uint32_t c : in_.cluster_labels)
       if (mass[c] > 0.0) momentum[c] /= mass[c];
   }
 
