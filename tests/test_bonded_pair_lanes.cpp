@@ -57,47 +57,30 @@ PairOutput scalar_update(const PairInput& in, const Setting& s) {
 // The same four pairs through the lanes, in the solver's hot-loop clones.
 RJ_HOT_LOOP void lane_update(const PairInput* in, const Setting& s, PairOutput* out) {
   using namespace lanes;
-  Lane3 xi, vi, wi, xj, vj, wj, shear;
-  Lane ri, rj;
-  BondState b;
-  auto put = [](Lane3& to, int l, const Vec3& v) {
-    to.x[l] = v.x();
-    to.y[l] = v.y();
-    to.z[l] = v.z();
-  };
+  BondedPairs p;
   for (int l = 0; l < width; ++l) {
-    put(xi, l, in[l].xi), put(vi, l, in[l].vi), put(wi, l, in[l].wi);
-    put(xj, l, in[l].xj), put(vj, l, in[l].vj), put(wj, l, in[l].wj);
-    put(shear, l, in[l].contact_shear);
-    ri[l] = in[l].ri, rj[l] = in[l].rj;
-    b.normal_force[l] = in[l].bond.normal_force, b.twist_moment[l] = in[l].bond.twist_moment;
-    put(b.shear_force, l, in[l].bond.shear_force);
-    put(b.bending_moment, l, in[l].bond.bending_moment);
-    b.tensile_strength[l] = in[l].bond.tensile_strength;
-    b.shear_strength[l] = in[l].bond.shear_strength;
+    put(p.xi, l, in[l].xi), put(p.vi, l, in[l].vi), put(p.wi, l, in[l].wi), p.ri[l] = in[l].ri;
+    put(p.xj, l, in[l].xj), put(p.vj, l, in[l].vj), put(p.wj, l, in[l].wj), p.rj[l] = in[l].rj;
+    put(p.contact_shear, l, in[l].contact_shear);
+    const ParallelBond& b = in[l].bond;
+    p.bond.normal_force[l] = b.normal_force, p.bond.twist_moment[l] = b.twist_moment;
+    put(p.bond.shear_force, l, b.shear_force), put(p.bond.bending_moment, l, b.bending_moment);
+    p.bond.tensile_strength[l] = b.tensile_strength, p.bond.shear_strength[l] = b.shear_strength;
   }
-  const Lane dt = splat(s.dt);
-  const Kinematics k = sphere_kinematics(xi, ri, vi, wi, xj, rj, vj, wj, dt);
-  const Lane inv_rsum = 1.0 / (ri + rj), rmin = min(ri, rj);
-  const Lane kn = std::numbers::pi * rmin * rmin * s.contact.modulus * inv_rsum;
-  const Lane3 contact =
-      linear_contact(k, kn, kn * (1.0 / s.contact.stiffness_ratio), s.contact.friction, dt, shear);
-  const Section section(s.bond.radius_multiplier, s.bond.modulus, rmin, inv_rsum,
-                        1.0 / s.bond.stiffness_ratio);
-  const BondLoad load =
-      parallel_bond(k, section, std::tan(s.bond.friction_angle), s.bond.coulomb, dt, b);
-  const Lane3 force = contact + load.force;
-  auto get = [](const Lane3& from, int l) { return Vec3(from.x[l], from.y[l], from.z[l]); };
+  const BondedPairsStep step =
+      advance(p, s.contact, 1.0 / s.contact.stiffness_ratio, s.bond, 1.0 / s.bond.stiffness_ratio,
+              std::tan(s.bond.friction_angle), s.dt);
   for (int l = 0; l < width; ++l) {
     PairOutput& o = out[l];
-    o.normal = get(k.normal, l), o.force = get(force, l), o.moment = get(load.moment, l);
-    o.contact_shear = get(shear, l);
-    o.arm_i = k.arm_i[l], o.arm_j = k.arm_j[l];
+    o.normal = get(step.k.normal, l), o.force = get(step.force, l);
+    o.moment = get(step.load.moment, l), o.contact_shear = get(p.contact_shear, l);
+    o.arm_i = step.k.arm_i[l], o.arm_j = step.k.arm_j[l];
     o.bond = in[l].bond;
-    o.bond.normal_force = b.normal_force[l], o.bond.twist_moment = b.twist_moment[l];
-    o.bond.shear_force = get(b.shear_force, l), o.bond.bending_moment = get(b.bending_moment, l);
-    if (load.tension[l]) o.bond.broken = CrackMode::tension;
-    if (load.shear[l]) o.bond.broken = CrackMode::shear;
+    o.bond.normal_force = p.bond.normal_force[l], o.bond.twist_moment = p.bond.twist_moment[l];
+    o.bond.shear_force = get(p.bond.shear_force, l);
+    o.bond.bending_moment = get(p.bond.bending_moment, l);
+    if (step.load.tension[l]) o.bond.broken = CrackMode::tension;
+    if (step.load.shear[l]) o.bond.broken = CrackMode::shear;
   }
 }
 

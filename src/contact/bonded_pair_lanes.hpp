@@ -16,6 +16,10 @@
 #include <cstdint>
 #include <numbers>
 
+#include "contact/linear_contact.hpp"
+#include "contact/parallel_bond.hpp"
+#include "contact/vec.hpp"
+
 namespace rj::lanes {
 
 constexpr int width = 4;
@@ -63,6 +67,14 @@ inline Lane abs(const Lane& a) {
 }
 inline Lane splat(double s) {
   return Lane{s, s, s, s};
+}
+inline void put(Lane3& to, int l, const Vec3& v) {
+  to.x[l] = v.x();
+  to.y[l] = v.y();
+  to.z[l] = v.z();
+}
+inline Vec3 get(const Lane3& from, int l) {
+  return Vec3(from.x[l], from.y[l], from.z[l]);
 }
 
 // ContactKinematics, lane by lane.
@@ -208,6 +220,38 @@ inline BondLoad parallel_bond(const Kinematics& k, const Section& s, double tan_
                         b.twist_moment * k.normal.z + b.bending_moment.z};
   out.force = select(intact, force, none);
   out.moment = select(intact, moment, none);
+  return out;
+}
+
+// Four bonded pairs as the caller gathered them.
+struct BondedPairs {
+  Lane3 xi, vi, wi, xj, vj, wj;
+  Lane ri, rj;
+  Lane3 contact_shear; // the contacts' shear forces, advanced by the step
+  BondState bond;      // the bonds' state, advanced by the step
+};
+
+struct BondedPairsStep {
+  Kinematics k;
+  Lane3 force;   // on j: the contact's and the bond's
+  BondLoad load; // the bond's, with its moment on j and where it broke
+};
+
+// The solver's update of an intact bonded pair: the kinematics, then the linear contact (kn
+// from min(R1,R2) and 1/(R1+R2)), then the parallel bond, lane by lane.
+inline BondedPairsStep advance(BondedPairs& p, const LinearContactProperties& contact,
+                               double contact_inv_ratio, const ParallelBondProperties& bond,
+                               double bond_inv_ratio, double tan_bond_friction, double dt) {
+  BondedPairsStep out;
+  const Lane step = splat(dt);
+  out.k = sphere_kinematics(p.xi, p.ri, p.vi, p.wi, p.xj, p.rj, p.vj, p.wj, step);
+  const Lane inv_rsum = 1.0 / (p.ri + p.rj), rmin = min(p.ri, p.rj);
+  const Lane kn = std::numbers::pi * rmin * rmin * contact.modulus * inv_rsum;
+  const Lane3 contact_force =
+      linear_contact(out.k, kn, kn * contact_inv_ratio, contact.friction, step, p.contact_shear);
+  const Section section(bond.radius_multiplier, bond.modulus, rmin, inv_rsum, bond_inv_ratio);
+  out.load = parallel_bond(out.k, section, tan_bond_friction, bond.coulomb, step, p.bond);
+  out.force = contact_force + out.load.force;
   return out;
 }
 

@@ -285,53 +285,39 @@ private:
   // work lane by lane; the loads are added pair after pair in the pairs' order.
   void bonded_lanes(const uint32_t* pairs, int tid) {
     using namespace lanes;
-    Lane3 xi, vi, wi, xj, vj, wj, contact_shear;
-    Lane ri, rj;
-    BondState bond;
-    auto put = [](Lane3& to, int l, const Vec3& v) {
-      to.x[l] = v.x();
-      to.y[l] = v.y();
-      to.z[l] = v.z();
-    };
+    BondedPairs in;
     for (int l = 0; l < width; ++l) {
       const Pair& pair = in_.pairs[pairs[l]];
       const uint32_t i = pair.i, j = pair.j;
-      put(xi, l, p_.x[i]), put(vi, l, p_.v[i]), put(wi, l, p_.w[i]), ri[l] = p_.r[i];
-      put(xj, l, p_.x[j]), put(vj, l, p_.v[j]), put(wj, l, p_.w[j]), rj[l] = p_.r[j];
-      put(contact_shear, l, in_.contacts[pairs[l]].shear_force);
+      put(in.xi, l, p_.x[i]), put(in.vi, l, p_.v[i]), put(in.wi, l, p_.w[i]), in.ri[l] = p_.r[i];
+      put(in.xj, l, p_.x[j]), put(in.vj, l, p_.v[j]), put(in.wj, l, p_.w[j]), in.rj[l] = p_.r[j];
+      put(in.contact_shear, l, in_.contacts[pairs[l]].shear_force);
       const ParallelBond& b = m_.bonds[pair.bond];
-      bond.normal_force[l] = b.normal_force, bond.twist_moment[l] = b.twist_moment;
-      put(bond.shear_force, l, b.shear_force), put(bond.bending_moment, l, b.bending_moment);
-      bond.tensile_strength[l] = b.tensile_strength, bond.shear_strength[l] = b.shear_strength;
+      in.bond.normal_force[l] = b.normal_force, in.bond.twist_moment[l] = b.twist_moment;
+      put(in.bond.shear_force, l, b.shear_force), put(in.bond.bending_moment, l, b.bending_moment);
+      in.bond.tensile_strength[l] = b.tensile_strength;
+      in.bond.shear_strength[l] = b.shear_strength;
     }
-    const Lane dt = splat(dt_);
-    const Kinematics k = sphere_kinematics(xi, ri, vi, wi, xj, rj, vj, wj, dt);
-    const Lane inv_rsum = 1.0 / (ri + rj), rmin = min(ri, rj);
-    const Lane kn = std::numbers::pi * rmin * rmin * mat_.contact.modulus * inv_rsum;
-    const Lane3 contact =
-        linear_contact(k, kn, kn * contact_inv_ratio_, mat_.contact.friction, dt, contact_shear);
-    const Section section(mat_.bond.radius_multiplier, mat_.bond.modulus, rmin, inv_rsum,
-                          bond_inv_ratio_);
-    const BondLoad load =
-        parallel_bond(k, section, tan_bond_friction_, mat_.bond.coulomb, dt, bond);
-    const Lane3 force = contact + load.force;
-    const Lane3 nf = k.normal_cross(force);
-    const Lane3 on_j = load.moment - k.arm_j * nf, on_i = load.moment + k.arm_i * nf;
-    auto get = [](const Lane3& from, int l) { return Vec3(from.x[l], from.y[l], from.z[l]); };
+    const BondedPairsStep out = advance(in, mat_.contact, contact_inv_ratio_, mat_.bond,
+                                        bond_inv_ratio_, tan_bond_friction_, dt_);
+    const Kinematics& k = out.k;
+    const Lane3 nf = k.normal_cross(out.force);
+    const Lane3 on_j = out.load.moment - k.arm_j * nf, on_i = out.load.moment + k.arm_i * nf;
     for (int l = 0; l < width; ++l) {
       const Pair& pair = in_.pairs[pairs[l]];
       const uint32_t i = pair.i, j = pair.j;
-      in_.contacts[pairs[l]].shear_force = get(contact_shear, l);
+      in_.contacts[pairs[l]].shear_force = get(in.contact_shear, l);
       ParallelBond& b = m_.bonds[pair.bond];
-      b.normal_force = bond.normal_force[l], b.twist_moment = bond.twist_moment[l];
-      b.shear_force = get(bond.shear_force, l), b.bending_moment = get(bond.bending_moment, l);
-      if (load.tension[l] | load.shear[l]) {
-        b.broken = load.tension[l] ? CrackMode::tension : CrackMode::shear;
+      b.normal_force = in.bond.normal_force[l], b.twist_moment = in.bond.twist_moment[l];
+      b.shear_force = get(in.bond.shear_force, l);
+      b.bending_moment = get(in.bond.bending_moment, l);
+      if (out.load.tension[l] | out.load.shear[l]) {
+        b.broken = out.load.tension[l] ? CrackMode::tension : CrackMode::shear;
         const Vec3 normal = get(k.normal, l);
         broken_[tid].push_back(
             {static_cast<uint32_t>(pair.bond), Vec3(p_.x[i] + k.arm_i[l] * normal), normal});
       }
-      const Vec3 f = get(force, l);
+      const Vec3 f = get(out.force, l);
       p_.f[j] += f;
       p_.f[i] -= f;
       p_.t[j] += get(on_j, l);
