@@ -120,14 +120,14 @@ bool SurfaceLocator::find_overlaps_in_plan() const {
 
 // Inlined into the queries: two per smooth joint and step, over about four candidates each.
 [[gnu::always_inline]] inline bool SurfaceLocator::plan_contains(uint32_t t, double x, double y,
-                                                                 double& z) const {
+                                                                 double lowest, double& z) const {
   const PlanTriangle& p = plan_[t];
   if (p.inv_det == 0.0) return false;
   const double dx = x - p.ax, dy = y - p.ay;
   const double l1 = (dx * p.cy_ay - p.cx_ax * dy) * p.inv_det;
   const double l2 = (p.bx_ax * dy - dx * p.by_ay) * p.inv_det;
   const double l0 = 1.0 - l1 - l2;
-  if (l0 < -edge_slack || l1 < -edge_slack || l2 < -edge_slack) return false;
+  if (l0 < lowest || l1 < lowest || l2 < lowest) return false;
   z = p.az + l1 * p.bz_az + l2 * p.cz_az;
   return true;
 }
@@ -146,7 +146,7 @@ std::optional<SurfaceLocator::PointHit> SurfaceLocator::under(double x, double y
   for (uint32_t k = start_[c]; k < start_[c + 1]; ++k) {
     const uint32_t t = items_[k];
     double z;
-    if (plan_contains(t, x, y, z) && (!best || z > best->z)) best = PointHit{t, z, {}};
+    if (plan_contains(t, x, y, -edge_slack, z) && (!best || z > best->z)) best = PointHit{t, z, {}};
   }
   if (best) best->normal = upward_normal(best->triangle);
   return best;
@@ -154,17 +154,11 @@ std::optional<SurfaceLocator::PointHit> SurfaceLocator::under(double x, double y
 
 std::optional<SurfaceLocator::PointHit> SurfaceLocator::under(double x, double y,
                                                               uint32_t& hint) const {
-  if (!overlaps_in_plan_ && hint < plan_.size()) {
-    // plan_contains() with a margin: the same arithmetic, so the same height.
-    const PlanTriangle& p = plan_[hint];
-    constexpr double inside = 1e-6;
-    const double dx = x - p.ax, dy = y - p.ay;
-    const double l1 = (dx * p.cy_ay - p.cx_ax * dy) * p.inv_det;
-    const double l2 = (p.bx_ax * dy - dx * p.by_ay) * p.inv_det;
-    const double l0 = 1.0 - l1 - l2;
-    if (p.inv_det != 0.0 && l0 >= inside && l1 >= inside && l2 >= inside)
-      return PointHit{hint, p.az + l1 * p.bz_az + l2 * p.cz_az, p.up};
-  }
+  // Well inside: every barycentric coordinate at least 1e-6 (the grid's test allows -1e-10).
+  double z;
+  if (!overlaps_in_plan_ && hint < plan_.size() && std::isfinite(x) && std::isfinite(y) &&
+      plan_contains(hint, x, y, 1e-6, z))
+    return PointHit{hint, z, plan_[hint].up};
   auto hit = under(x, y);
   if (hit) hint = hit->triangle;
   return hit;

@@ -99,7 +99,8 @@ private:
     return c <= 0 ? 0 : std::min(cells - 1, static_cast<size_t>(c));
   }
   // Height and hit test for one triangle in plan; false when (x, y) is outside it.
-  bool plan_contains(uint32_t t, double x, double y, double& z) const;
+  // lowest: the smallest barycentric coordinate accepted.
+  bool plan_contains(uint32_t t, double x, double y, double lowest, double& z) const;
   bool segment_hits(uint32_t t, const Eigen::Vector3d& a, const Eigen::Vector3d& d,
                     double& t_hit) const;
   Eigen::Vector3d upward_normal(uint32_t t) const;
