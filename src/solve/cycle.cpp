@@ -102,19 +102,17 @@ public:
         loaded_before_.push_back({p_.v[l.particle], p_.w[l.particle]});
     }
     // A block's loads are complete once the odd blocks on either side of it are done, unless
-    // a leftover pair (one that reaches beyond the next block, run last) acts on it: the odd
-    // pass moves its block and the next while they are still in the cache, and the blocks of
-    // leftover pairs move after those pairs. (Block 0, which no odd block precedes, is the odd
-    // pass's first task.)
-    late_.assign(blocks, 0);
+    // a leftover pair (one that reaches beyond the next block, run last) acts on one of its
+    // particles: the odd pass moves its block and the next while they are still in the cache,
+    // all but the particles of leftover pairs, which move after those pairs. (Block 0, which
+    // no odd block precedes, is the odd pass's first task.) Each particle moves on its own
+    // loads alone, so when it moves does not change the step.
     const size_t leftovers = in_.block_pairs.back();
-    auto block_of = [&](uint32_t k) {
-      return static_cast<size_t>(
-          std::upper_bound(in_.block_begin.begin(), in_.block_begin.end(), k) -
-          in_.block_begin.begin() - 1);
-    };
+    late_.clear();
     for (size_t q = leftovers; q < in_.pairs.size(); ++q)
-      late_[block_of(in_.pairs[q].i)] = late_[block_of(in_.pairs[q].j)] = 1;
+      late_.push_back(in_.pairs[q].i), late_.push_back(in_.pairs[q].j);
+    std::sort(late_.begin(), late_.end());
+    late_.erase(std::unique(late_.begin(), late_.end()), late_.end());
     const bool has_leftovers = leftovers < in_.pairs.size();
     // Small models run on one thread: a barrier costs more than their whole step.
     const bool parallel = n + in_.pairs.size() > 4096;
@@ -144,15 +142,15 @@ public:
         if (task < evens) wait_for(even_done[task]);
         if (task > 0) update_block(b, false, tid);
         for (size_t c : {b, b + 1})
-          if (c < blocks && !late_[c]) integrate(c);
+          if (c < blocks) integrate(c);
       }
       if (has_leftovers) {
 #pragma omp barrier
-#pragma omp single
-        update_leftovers(tid);
-#pragma omp for schedule(dynamic, 1)
-        for (size_t b = 0; b < blocks; ++b)
-          if (late_[b]) integrate(b);
+#pragma omp single nowait
+        {
+          update_leftovers(tid);
+          integrate_late();
+        }
       }
     }
     finish();
@@ -496,49 +494,75 @@ private:
     auto& wc = in_.wall_contacts;
     auto c = std::lower_bound(wc.begin(), wc.end(), static_cast<uint32_t>(a),
                               [](const WallContact& w, uint32_t k) { return w.particle < k; });
-    const double alpha = mat_.damping;
+    auto late = std::lower_bound(late_.begin(), late_.end(), static_cast<uint32_t>(a));
     MotionEnergy energy;
-    ContactEnergy* const e = Tracked ? &energy.walls : nullptr;
     for (size_t k = a; k < b; ++k) {
+      if (late != late_.end() && *late == k) { // moves after the leftover pairs
+        ++late;
+        for (; c != wc.end() && c->particle == k; ++c) {
+        }
+        continue;
+      }
       if constexpr (!Tracked) {
         if (k + lanes::width <= b && (c == wc.end() || c->particle >= k + lanes::width) &&
+            (late == late_.end() || *late >= k + lanes::width) &&
             !((p_.flags[k] | p_.flags[k + 1] | p_.flags[k + 2] | p_.flags[k + 3]) & fixed_motion)) {
-          move_four(k, alpha);
+          move_four(k, mat_.damping);
           k += lanes::width - 1;
           continue;
         }
       }
-      for (; c != wc.end() && c->particle == k; ++c) wall_update(*c, e);
-      if (p_.flags[k] & fixed_motion) {
-        // Prescribed motion does work against the loads that resist it.
-        if constexpr (Tracked)
-          energy.external_work -=
-              (p_.f[k] - weight(k)).dot(p_.v[k]) * dt_ + p_.t[k].dot(p_.w[k]) * dt_;
-        p_.x[k] += p_.v[k] * dt_;
-        continue;
-      }
-      const uint32_t cluster = frames_ ? in_.cluster[k] : Interactions::no_cluster;
-      const Vec3 relative = cluster == Interactions::no_cluster
-                                ? p_.v[k]
-                                : Vec3(p_.v[k] - in_.cluster_velocity[cluster]);
-      const Vec3 force = damped(p_.f[k], relative, alpha);
-      const Vec3 moment = damped(p_.t[k], p_.w[k], alpha);
-      if constexpr (Tracked) {
-        // Over the step the particle moves at the mean of its half-step velocities: the work
-        // of a load over it is the load times that mean, times dt (leapfrog).
-        const Vec3 v_mean = p_.v[k] + 0.5 * force * (dt_ / p_.mass[k]);
-        const Vec3 w_mean = p_.w[k] + 0.5 * moment * (dt_ / p_.inertia[k]);
-        energy.damped -= ((force - p_.f[k]).dot(v_mean) + (moment - p_.t[k]).dot(w_mean)) * dt_;
-        energy.external_work += weight(k).dot(v_mean) * dt_;
-      }
-      p_.v[k] += force * (dt_ / p_.mass[k]);
-      p_.w[k] += moment * (dt_ / p_.inertia[k]);
-      p_.x[k] += p_.v[k] * dt_;
-      if constexpr (Tracked)
-        energy.kinetic +=
-            0.5 * (p_.mass[k] * p_.v[k].squaredNorm() + p_.inertia[k] * p_.w[k].squaredNorm());
+      move(k, c, energy);
     }
     if constexpr (Tracked) motion_energy_[block] = energy;
+  }
+
+  // The particles of the leftover pairs, once those are done.
+  void integrate_late() {
+    auto c = in_.wall_contacts.begin();
+    MotionEnergy energy;
+    for (uint32_t k : late_) {
+      c = std::lower_bound(c, in_.wall_contacts.end(), k,
+                           [](const WallContact& w, uint32_t k) { return w.particle < k; });
+      move(k, c, energy);
+    }
+    if constexpr (Tracked) late_energy_ = energy;
+  }
+
+  // Particle k's wall contacts (from c on, which it leaves past them) and its motion over
+  // the step.
+  void move(size_t k, std::vector<WallContact>::iterator& c, MotionEnergy& energy) {
+    ContactEnergy* const e = Tracked ? &energy.walls : nullptr;
+    for (; c != in_.wall_contacts.end() && c->particle == k; ++c) wall_update(*c, e);
+    if (p_.flags[k] & fixed_motion) {
+      // Prescribed motion does work against the loads that resist it.
+      if constexpr (Tracked)
+        energy.external_work -=
+            (p_.f[k] - weight(k)).dot(p_.v[k]) * dt_ + p_.t[k].dot(p_.w[k]) * dt_;
+      p_.x[k] += p_.v[k] * dt_;
+      return;
+    }
+    const double alpha = mat_.damping;
+    const uint32_t cluster = frames_ ? in_.cluster[k] : Interactions::no_cluster;
+    const Vec3 relative = cluster == Interactions::no_cluster
+                              ? p_.v[k]
+                              : Vec3(p_.v[k] - in_.cluster_velocity[cluster]);
+    const Vec3 force = damped(p_.f[k], relative, alpha);
+    const Vec3 moment = damped(p_.t[k], p_.w[k], alpha);
+    if constexpr (Tracked) {
+      // Over the step the particle moves at the mean of its half-step velocities: the work
+      // of a load over it is the load times that mean, times dt (leapfrog).
+      const Vec3 v_mean = p_.v[k] + 0.5 * force * (dt_ / p_.mass[k]);
+      const Vec3 w_mean = p_.w[k] + 0.5 * moment * (dt_ / p_.inertia[k]);
+      energy.damped -= ((force - p_.f[k]).dot(v_mean) + (moment - p_.t[k]).dot(w_mean)) * dt_;
+      energy.external_work += weight(k).dot(v_mean) * dt_;
+    }
+    p_.v[k] += force * (dt_ / p_.mass[k]);
+    p_.w[k] += moment * (dt_ / p_.inertia[k]);
+    p_.x[k] += p_.v[k] * dt_;
+    if constexpr (Tracked)
+      energy.kinetic +=
+          0.5 * (p_.mass[k] * p_.v[k].squaredNorm() + p_.inertia[k] * p_.w[k].squaredNorm());
   }
 
   // The motion of integrate() for particles k to k + 3, when no wall touches them and none
@@ -593,12 +617,14 @@ private:
     ContactEnergy contacts = leftover_energy_;
     for (const ContactEnergy& b : block_energy_) contacts += b;
     double kinetic = 0.0, damped = 0.0, work = 0.0;
-    for (const MotionEnergy& c : motion_energy_) {
+    auto add = [&](const MotionEnergy& c) {
       contacts += c.walls;
       kinetic += c.kinetic;
       damped += c.damped;
       work += c.external_work;
-    }
+    };
+    for (const MotionEnergy& c : motion_energy_) add(c);
+    add(late_energy_);
     for (size_t l = 0; l < m_.loads.size(); ++l) {
       const AppliedLoad& load = m_.loads[l];
       if (p_.flags[load.particle] & fixed_motion) continue;
@@ -770,7 +796,8 @@ private:
   std::vector<ContactEnergy> block_energy_;
   ContactEnergy leftover_energy_;
   std::vector<MotionEnergy> motion_energy_;
-  std::vector<uint8_t> late_;                        // by block: moved after the leftover pairs
+  MotionEnergy late_energy_;   // of the particles of leftover pairs
+  std::vector<uint32_t> late_; // the particles of leftover pairs, sorted: moved after them
   std::vector<std::pair<Vec3, Vec3>> loaded_before_; // v and w of the loaded particles
   std::vector<std::vector<BrokenBond>> broken_, broken_joints_;
 };
