@@ -47,8 +47,9 @@ struct AppliedLoad {
 // Forces are added straight into the particles, without atomics and in an order that does
 // not depend on the thread count: particles are split into blocks of consecutive indices
 // (layers of cells after a spatial reordering) and pairs, sorted by (i, j), are grouped by
-// the block of i. A block's pairs touch only its own and the next block's particles, so even
-// blocks run in parallel, then odd blocks; the few pairs that reach further run serially.
+// the block of i. A block's pairs touch only its own and the next block's particles, so an
+// odd block runs once the even blocks on either side of it are done; each thread takes a run
+// of consecutive blocks; the few pairs that reach further run serially.
 struct Interactions {
   std::vector<Pair> pairs;             // by block of i, then (i, j); leftovers last
   std::vector<LinearContact> contacts; // one per pair
@@ -70,6 +71,9 @@ struct Interactions {
   // By smooth joint, two each: the triangles of the joint surface last found under its lower
   // and its upper wall (never saved: any value is only where the next look-up starts).
   std::vector<uint32_t> joint_wall_triangles;
+  // By unit of the step (an even block and the odd block before it), the seconds it took,
+  // smoothed over the steps (never saved: only how the step is shared among the threads).
+  std::vector<double> unit_seconds;
 };
 
 struct Model {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -103,10 +104,9 @@ public:
     }
     // A block's loads are complete once the odd blocks on either side of it are done, unless
     // a leftover pair (one that reaches beyond the next block, run last) acts on one of its
-    // particles: the odd pass moves its block and the next while they are still in the cache,
-    // all but the particles of leftover pairs, which move after those pairs. (Block 0, which
-    // no odd block precedes, is the odd pass's first task.) Each particle moves on its own
-    // loads alone, so when it moves does not change the step.
+    // particles. Each unit below moves its blocks while they are still in the cache, all but
+    // the particles of leftover pairs, which move after those pairs. A particle moves on its
+    // own loads alone, so when it moves does not change the step.
     const size_t leftovers = in_.block_pairs.back();
     late_.clear();
     for (size_t q = leftovers; q < in_.pairs.size(); ++q)
@@ -116,33 +116,64 @@ public:
     const bool has_leftovers = leftovers < in_.pairs.size();
     // Small models run on one thread: a barrier costs more than their whole step.
     const bool parallel = n + in_.pairs.size() > 4096;
-    // Even blocks, then odd blocks: a block's pairs write to its own and the next block, and
-    // an even block first clears the loads of both, which no other even block touches. An odd
-    // block waits only for the even blocks on either side of it, not for the whole even pass:
-    // with a box of ten layers a pass is five blocks, and at a barrier between the passes one
-    // of two threads would wait for a third of a pass. The loads are summed in the same order
-    // either way (each block's even pairs before its odd ones), so the step does not depend
-    // on which thread ran what.
-    const size_t evens = (blocks + 1) / 2, tasks = evens + blocks / 2 + 1;
+    // A block's pairs write to its own and the next block, and an even block first clears
+    // the loads of both, which no other even block touches; an odd block waits for the even
+    // blocks on either side of it. Each particle's loads are so summed in one order (its even
+    // block's pairs before its odd block's), whichever thread ran what.
+    //
+    // Unit u of the step is even block 2u, then odd block 2u - 1, then the motion of blocks
+    // 2u - 1 and 2u, which are complete then. Each thread takes a run of consecutive units,
+    // split by their measured times, and first runs the even block of its last unit, which
+    // the next thread's first unit waits for. A block's data stay with one core from step to
+    // step: with the units dealt from a counter instead, the lab box's step took 12% longer
+    // on 2 threads.
+    const size_t evens = (blocks + 1) / 2, units = blocks / 2 + 1;
+    std::vector<double>& seconds = in_.unit_seconds;
+    // New blocks: until measured, a unit costs its pairs and particles.
+    if (seconds.size() != units) {
+      seconds.assign(units, 0.0);
+      for (size_t u = 0; u < units; ++u)
+        for (size_t c : {2 * u - 1, 2 * u})
+          if (c < blocks)
+            seconds[u] += 1e-8 * (in_.block_pairs[c + 1] - in_.block_pairs[c] +
+                                  in_.block_begin[c + 1] - in_.block_begin[c]);
+    }
+    double total = 0.0;
+    for (double t : seconds) total += t;
+    // The first unit of thread t of n: where the units before it have taken t/n of the time.
+    auto first_unit = [&](int t, int n) {
+      if (t == 0) return size_t{0};
+      if (t >= n) return units;
+      size_t u = 0;
+      for (double before = 0.0; u < units && (before + 0.5 * seconds[u]) * n < t * total;)
+        before += seconds[u++];
+      return u;
+    };
+    std::vector<double> took(units, 0.0);
     std::vector<std::atomic<uint8_t>> even_done(evens);
-    std::atomic<size_t> next_task{0};
 #pragma omp parallel if (parallel)
     {
-      const int tid = omp_get_thread_num();
-      // Tasks are handed out in order, so every even block is being run by the time an odd
-      // one waits for it; a thread the system preempts holds up no more than one block.
-      for (size_t k; (k = next_task.fetch_add(1, std::memory_order_relaxed)) < tasks;) {
-        if (k < evens) {
-          update_block(2 * k, true, tid);
-          even_done[k].store(1, std::memory_order_release);
-          continue;
-        }
-        const size_t task = k - evens, b = 2 * task - 1; // the odd block (b wraps for task 0)
-        if (task > 0) wait_for(even_done[task - 1]);
-        if (task < evens) wait_for(even_done[task]);
-        if (task > 0) update_block(b, false, tid);
+      const int tid = omp_get_thread_num(), threads = omp_get_num_threads();
+      const size_t lo = first_unit(tid, threads), hi = first_unit(tid + 1, threads);
+      const bool ahead = hi > lo && hi < units; // the last unit's even block goes first
+      auto even = [&](size_t u) {
+        if (u >= evens) return 0.0;
+        const auto start = std::chrono::steady_clock::now();
+        update_block(2 * u, true, tid);
+        even_done[u].store(1, std::memory_order_release);
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      };
+      if (ahead) took[hi - 1] = even(hi - 1);
+      for (size_t u = lo; u < hi; ++u) {
+        if (!(ahead && u == hi - 1)) took[u] = even(u);
+        const size_t b = 2 * u - 1; // the odd block (wraps for unit 0)
+        if (u > 0) wait_for(even_done[u - 1]);
+        if (u < evens) wait_for(even_done[u]);
+        const auto start = std::chrono::steady_clock::now();
+        if (u > 0) update_block(b, false, tid);
         for (size_t c : {b, b + 1})
           if (c < blocks) integrate(c);
+        took[u] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       }
       if (has_leftovers) {
 #pragma omp barrier
@@ -153,6 +184,8 @@ public:
         }
       }
     }
+    // Smoothed, so that a step the system interrupted moves the split little.
+    for (size_t u = 0; u < units; ++u) seconds[u] += 0.05 * (took[u] - seconds[u]);
     finish();
     free_fragments();
   }
