@@ -132,17 +132,25 @@ TEST(Detection, VerletListHoldsExactlyTheBruteForceContacts) {
   EXPECT_GT(rebuilds, 5);
 }
 
-TEST(Determinism, OneAndTwoThreadsGiveIdenticalStates) {
-  Model one = bonded_packing(), two = bonded_packing();
+// Each thread takes a run of consecutive blocks, split by measured times: the runs' ends
+// fall elsewhere with each thread count and from step to step, and with more threads than
+// the step has units some threads have none.
+TEST(Determinism, AnyThreadCountGivesIdenticalStates) {
+  Model one = bonded_packing();
   ASSERT_GT(one.particles.size() + one.interactions.pairs.size(), 4096u); // parallel path
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
   cycle(one, 1000);
-  omp_set_num_threads(2);
-  cycle(two, 1000);
-  omp_set_num_threads(saved);
   EXPECT_GT(platen_stress(one), 1e6);
-  expect_identical(one, two);
+  const int units = static_cast<int>(one.interactions.block_begin.size() - 1) / 2 + 1;
+  for (int threads : {2, 3, units + 2}) {
+    Model many = bonded_packing();
+    omp_set_num_threads(threads);
+    cycle(many, 1000);
+    SCOPED_TRACE(threads);
+    expect_identical(one, many);
+  }
+  omp_set_num_threads(saved);
 }
 
 TEST(Restart, SaveLoadContinuesBitForBit) {
