@@ -146,7 +146,8 @@ std::optional<SurfaceLocator::PointHit> SurfaceLocator::under(double x, double y
   for (uint32_t k = start_[c]; k < start_[c + 1]; ++k) {
     const uint32_t t = items_[k];
     double z;
-    if (plan_contains(t, x, y, -edge_slack, z) && (!best || z > best->z)) best = PointHit{t, z, {}};
+    if (plan_contains(t, x, y, -edge_slack, z) && (!best || z > best->z))
+      best = PointHit{t, z, Eigen::Vector3d::Zero()};
   }
   if (best) best->normal = upward_normal(best->triangle);
   return best;
