@@ -532,8 +532,7 @@ private:
     for (size_t k = a; k < b; ++k) {
       if (late != late_.end() && *late == k) { // moves after the leftover pairs
         ++late;
-        for (; c != wc.end() && c->particle == k; ++c) {
-        }
+        while (c != wc.end() && c->particle == k) ++c;
         continue;
       }
       if constexpr (!Tracked) {
