@@ -126,6 +126,56 @@ TEST(DirectShear, HalvingTheVelocityChangesThePeakByLessThanTwoPercent) {
               0.02 * slow.summary.peak_shear_stress);
 }
 
+// The quasi-static check. Sheared eight times faster than the default, the block is thrown up
+// the teeth and the joint carries more than the platen holds at the peak rows: a peak of the
+// block's inertia. The check shears again from the consolidated state, more gently, until the
+// peak row's inertia is within the bound; the run it ends with is the one shearing at that
+// velocity and start-up from the start would give, to the bit, and its peak lies on Patton's
+// line.
+TEST(DirectShear, TheQuasiStaticCheckShearsAgainWhenThePeakIsTheBlocksInertia) {
+  const Model start = load_model(test::jointed_box(sawtooth_box()));
+  const double phi = std::atan(start.material.smooth_joint.friction), i = 15.0 * deg;
+  DirectShear spec;
+  spec.normal_stress = 1e6;
+  spec.shear_displacement = 5e-4;
+  spec.rows = 50;
+  spec.step_displacement = 8.0 * 5e-5 * 4e-4;
+  Model a = start;
+  make_bonds_unbreakable(a);
+  ShearProgress checked = start_direct_shear(a, spec);
+  run_direct_shear(a, spec, checked);
+  const ShearSummary got = summarize_shear(checked.rows, spec);
+  ASSERT_GE(checked.restarts, 1);
+  EXPECT_LE(got.peak_inertia_ratio, spec.inertia_bound);
+  const double patton = spec.normal_stress * std::tan(phi + i);
+  EXPECT_NEAR(got.peak_shear_stress, patton, 0.02 * patton);
+
+  DirectShear unchecked = spec;
+  unchecked.inertia_bound = 0.0;
+  Model c = start;
+  make_bonds_unbreakable(c);
+  const Result fast = shear(std::move(c), unchecked);
+  EXPECT_GT(fast.summary.peak_inertia_ratio, spec.inertia_bound);
+  EXPECT_GT(fast.summary.peak_shear_stress, got.peak_shear_stress);
+
+  DirectShear gentle = unchecked;
+  gentle.step_displacement = 0.0;
+  gentle.velocity = checked.velocity;
+  gentle.ramp_displacement = checked.start_up;
+  Model b = start;
+  make_bonds_unbreakable(b);
+  const Result direct = shear(std::move(b), gentle);
+  ASSERT_EQ(direct.rows.size(), checked.rows.size());
+  for (size_t k = 0; k < direct.rows.size(); ++k) {
+    EXPECT_EQ(direct.rows[k].shear_stress, checked.rows[k].shear_stress) << "row " << k;
+    EXPECT_EQ(direct.rows[k].normal_displacement, checked.rows[k].normal_displacement)
+        << "row " << k;
+  }
+  RecordProperty("restarts", std::to_string(checked.restarts));
+  RecordProperty("peak_fast_pa", std::to_string(fast.summary.peak_shear_stress));
+  RecordProperty("peak_checked_pa", std::to_string(got.peak_shear_stress));
+}
+
 TEST(DirectShear, ConstantNormalStiffnessRaisesTheNormalStressWithTheDilation) {
   Model m = load_model(test::jointed_box(sawtooth_box()));
   make_bonds_unbreakable(m);
@@ -350,6 +400,9 @@ TEST(DirectShear, ResumedRunEqualsTheUninterruptedOne) {
   o.test.step_displacement = 2e-4 * 4e-4;
   o.test.rows = 20;
   o.test.ramp_displacement = 2e-5;
+  // One pass through the checkpoint: this abrupt start fails the quasi-static check, whose
+  // restarts across a checkpoint are the next test's.
+  o.test.inertia_bound = 0.0;
   o.frames = 2;
   o.energy = true;
   const ShearOutcome whole = run_shear(o, base / "whole");
@@ -400,6 +453,49 @@ TEST(DirectShear, ResumedRunEqualsTheUninterruptedOne) {
   const ShearOutcome again = resume_shear(base / "parts");
   EXPECT_TRUE(again.finished && again.finished_before);
   EXPECT_EQ(read_file(base / "whole" / "curve.csv"), read_file(base / "parts" / "curve.csv"));
+  fs::remove_all(base);
+}
+
+// The quasi-static check across a checkpoint: the run stopped before the check shears again
+// keeps the consolidated state beside its checkpoint, and the resumed run begins again from
+// it as the uninterrupted one did, to the same curve.
+TEST(DirectShear, AResumedRunShearsAgainFromTheSameConsolidatedState) {
+  namespace fs = std::filesystem;
+  const fs::path base = fs::temp_directory_path() / ("rj_qs_resume_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  ShearRunOptions o;
+  o.specimen = test::jointed_box(sawtooth_box());
+  o.normal_stresses = {1e6};
+  o.test.shear_displacement = 5e-4;
+  o.test.step_displacement = 8.0 * 5e-5 * 4e-4;
+  o.test.rows = 50;
+  const ShearOutcome whole = run_shear(o, base / "whole");
+  ASSERT_TRUE(whole.finished);
+  const nlohmann::json summary = nlohmann::json::parse(read_file(base / "whole" / "summary.json"));
+  ASSERT_GE(summary.at("restarts").get<int>(), 1);
+  EXPECT_TRUE(summary.at("quasi_static").get<bool>());
+  const ShearOutcome first = run_shear(o, base / "parts", {}, 3500);
+  ASSERT_FALSE(first.finished);
+  const nlohmann::json progress =
+      nlohmann::json::parse(read_file(base / "parts" / "checkpoint.json"));
+  ASSERT_TRUE(progress.contains("restart_point"));
+  EXPECT_LT(progress.at("restarts").get<int>(), summary.at("restarts").get<int>());
+  ASSERT_TRUE(fs::exists(base / "parts" / "consolidated.vtp"));
+  // Without its consolidated state the checkpoint is refused, naming the file.
+  fs::copy(base / "parts", base / "lost");
+  fs::remove(base / "lost" / "consolidated.vtp");
+  try {
+    resume_shear(base / "lost");
+    ADD_FAILURE() << "a checkpoint without its consolidated state was resumed";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("consolidated.vtp is missing"), std::string::npos)
+        << e.what();
+  }
+  const ShearOutcome rest = resume_shear(base / "parts");
+  ASSERT_TRUE(rest.finished);
+  EXPECT_EQ(read_file(base / "whole" / "curve.csv"), read_file(base / "parts" / "curve.csv"));
+  EXPECT_EQ(summary, nlohmann::json::parse(read_file(base / "parts" / "summary.json")));
+  EXPECT_FALSE(fs::exists(base / "parts" / "consolidated.vtp"));
   fs::remove_all(base);
 }
 

@@ -27,10 +27,15 @@ po::options_description options() {
       "shear displacement of the upper half (length)")(
       "velocity", po::value<std::string>(),
       "velocity of the upper half (m/s, or e.g. 0.5m/s); default: 5e-5 x the smallest radius "
-      "per time step (quasi-static: halving it changes the peak by less than 2%)")(
+      "per time step. The quasi-static check (--inertia-bound) may lower it")(
       "start-up", po::value<std::string>(),
       "shear displacement over which the upper half speeds up smoothly to the velocity "
-      "(length); default: half the mean particle radius")(
+      "(length); default: half the mean particle radius. The quasi-static check may lengthen "
+      "it")("inertia-bound", po::value<double>()->default_value(0.01),
+            "quasi-static check (a fraction, 0.01 = 1%): when a curve row that sets a new peak "
+            "of tau has the upper block's inertia (the joint's sigma_n minus the platen's) above "
+            "this share of sigma_n, the shear begins again from the consolidated state with "
+            "twice the start-up (a row within it) or half the velocity, at most 4 times; 0: off")(
       "gap", po::value<std::string>(),
       "gap between the box halves beyond the joint's height range (length); default: 2.5 x the "
       "largest particle radius, so that no grain of one block reaches the rims of the other "
@@ -71,6 +76,10 @@ rj::ShearRunOptions run_options(const po::variables_map& vm) {
   if (vm.count("start-up"))
     o.test.ramp_displacement = rj::cli::quantity(vm, "start-up", rj::Dimension::length);
   if (vm.count("gap")) o.test.gap = rj::cli::quantity(vm, "gap", rj::Dimension::length);
+  o.test.inertia_bound = vm["inertia-bound"].as<double>();
+  if (!(o.test.inertia_bound >= 0.0 && o.test.inertia_bound < 1.0))
+    throw std::invalid_argument(
+        "--inertia-bound must be a fraction from 0 to below 1 (0.01 is 1%)");
   o.test.rows = vm["rows"].as<int>();
   o.frames = vm["frames"].as<int>();
   o.checkpoint_every = vm["checkpoint-every"].as<long>();
@@ -95,6 +104,7 @@ const rj::cli::OptionNames option_names = {{"specimen", "SPECIMEN"},
                                            {"velocity", "--velocity"},
                                            {"ramp_displacement", "--start-up"},
                                            {"gap", "--gap"},
+                                           {"inertia_bound", "--inertia-bound"},
                                            {"rows", "--rows"},
                                            {"frames", "--frames"},
                                            {"checkpoint_every", "--checkpoint-every"},

@@ -94,6 +94,9 @@ ShearProgress start_direct_shear(Model& m, const DirectShear& spec) {
         "the velocity must not be negative");
   check(std::isfinite(spec.gap) && spec.gap >= 0.0, "gap", "the box gap must not be negative");
   check(spec.rows >= 2, "rows", "the curve needs at least 2 rows");
+  check(std::isfinite(spec.inertia_bound) && spec.inertia_bound >= 0.0 && spec.inertia_bound < 1.0,
+        "inertia_bound", "the inertia bound must be a fraction from 0 to below 1");
+  check(spec.max_restarts >= 0, "max_restarts", "the restarts must not be negative");
   check(std::isfinite(spec.ramp_displacement) && spec.ramp_displacement >= 0.0 &&
             spec.ramp_displacement < spec.shear_displacement,
         "ramp_displacement",
@@ -226,10 +229,62 @@ ShearRow read_shear_box(const Model& m, const ShearProgress& s) {
   return r;
 }
 
+namespace {
+
+// An S-shaped start over the start-up displacement d covers d in 2d / (v dt) steps.
+int64_t start_up_steps(const ShearProgress& s, double dt) {
+  return std::max<int64_t>(1, std::llround(2.0 * s.start_up / (s.velocity * dt)));
+}
+
+// The share of the platen's target that the upper block's inertia carried over a row: the
+// joint and the platen hold the block between them, so what they differ by accelerates it.
+double inertia_ratio(const ShearRow& r, double target) {
+  return std::abs(r.normal_stress - r.platen_normal_stress) / target;
+}
+
+std::shared_ptr<const ShearRestartPoint> restart_point_of(const Model& m, const ShearProgress& s) {
+  auto point = std::make_shared<ShearRestartPoint>();
+  point->model = m;
+  point->progress = s;
+  return point;
+}
+
+// The peak row carried too much of the block's inertia: the shear begins again from the
+// consolidated state, more gently. A block thrown up the asperities during the start-up is
+// thrown by the start (its speed at the onset of riding up), so the start-up doubles;
+// later, the velocity halves. Returns the line that says so.
+std::string begin_again(Model& m, const DirectShear& spec, ShearProgress& s, const ShearRow& row,
+                        double inertia) {
+  const std::shared_ptr<const ShearRestartPoint> point = s.restart_point;
+  ShearProgress next = point->progress;
+  next.restart_point = point;
+  next.restarts = s.restarts + 1;
+  next.velocity = s.velocity;
+  next.start_up = s.start_up;
+  const bool in_start_up = row.shear_displacement < s.start_up;
+  if (in_start_up && 2.0 * s.start_up <= 0.5 * spec.shear_displacement)
+    next.start_up *= 2.0;
+  else
+    next.velocity *= 0.5;
+  m = point->model;
+  next.ramp_steps = start_up_steps(next, m.dt);
+  std::ostringstream msg;
+  msg.precision(3);
+  msg << "the upper block's inertia carried " << 100.0 * inertia << "% of sigma_n at a peak ("
+      << row.shear_stress / 1e6 << " MPa at " << row.shear_displacement * 1e3 << " mm, bound "
+      << 100.0 * spec.inertia_bound << "%): shearing again from the "
+      << "consolidated state at " << next.velocity << " m/s with a start-up of "
+      << next.start_up * 1e3 << " mm";
+  s = std::move(next);
+  return msg.str();
+}
+
+} // namespace
+
 void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
                       const ShearEvents& events) {
   using Phase = ShearProgress::Phase;
-  Wall& top = wall_named(m, "top");
+  Wall* top = &wall_named(m, "top"); // found again when the model is restored
   const double row_step = spec.shear_displacement / (spec.rows - 1);
   while (s.phase != Phase::done) {
     if (s.phase == Phase::consolidate) {
@@ -240,7 +295,7 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
       // carries, which differ while the block still bounces, and on the unbalanced force
       // ratio at the window's end.
       constexpr int window = 100;
-      s.window_stress += top.normal_stress();
+      s.window_stress += top->normal_stress();
       s.window_joint_stress += read_stresses(m, s).normal_stress;
       bool settled = false;
       if (s.phase_steps % window == 0) {
@@ -255,37 +310,37 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
         s.phase = Phase::shear;
         s.phase_steps = 0;
         s.velocity = shear_velocity(m, spec);
-        // An S-shaped start over the ramp displacement d covers d in 2d / (v dt) steps.
-        const double ramp =
+        s.start_up =
             spec.ramp_displacement > 0.0 ? spec.ramp_displacement : 0.5 * mean_radius(m.particles);
-        s.ramp_steps = std::max<int64_t>(1, std::llround(2.0 * ramp / (s.velocity * m.dt)));
+        s.ramp_steps = start_up_steps(s, m.dt);
         s.shear_start_time = m.time;
         s.upper_start_x = wall_named(m, "upper x-").point.x();
-        s.platen_start_z = top.point.z();
+        s.platen_start_z = top->point.z();
 
         if (events.phase_change) {
           std::ostringstream msg;
-          msg << "consolidated to " << top.normal_stress() / 1e6 << " MPa in " << m.step
+          msg << "consolidated to " << top->normal_stress() / 1e6 << " MPa in " << m.step
               << " steps; shearing at " << s.velocity << " m/s";
           events.phase_change(msg.str());
         }
         const ShearRow first = read_shear_box(m, s);
         s.rows.push_back(first);
         s.rows_done = 1;
+        if (spec.inertia_bound > 0.0) s.restart_point = restart_point_of(m, s);
         if (events.row) events.row(first);
       } else if (s.phase_steps >= spec.max_consolidation_steps) {
         std::ostringstream msg;
         msg << "consolidation did not reach " << spec.normal_stress / 1e6 << " MPa within "
-            << spec.max_consolidation_steps << " steps (at " << top.normal_stress() / 1e6
+            << spec.max_consolidation_steps << " steps (at " << top->normal_stress() / 1e6
             << " MPa, unbalanced force ratio " << unbalanced_force_ratio(m) << ")";
         throw std::runtime_error(msg.str());
       }
     } else {
       // CNS: the platen's target follows the dilation; the corrected area follows the shear.
       const double ds = wall_named(m, "upper x-").point.x() - s.upper_start_x;
-      const double dn = top.point.z() - s.platen_start_z;
-      top.area = contact_area(s, ds);
-      top.servo.target_stress = target_normal_stress(spec, s, dn);
+      const double dn = top->point.z() - s.platen_start_z;
+      top->area = contact_area(s, ds);
+      top->servo.target_stress = target_normal_stress(spec, s, dn);
       // The upper half speeds up smoothly (no jerk): a sudden start shakes the block, and the
       // block's inertia while it speeds up shows as a false early peak. The shorter the
       // start-up, the larger that error (it goes as v^2 / ramp), so the peak of a test that
@@ -311,10 +366,22 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
         now.wall_shear_stress = s.row_sums[4] / n, now.platen_normal_stress = s.row_sums[5] / n;
         s.row_sums = {};
         s.row_steps = 0;
+        const bool new_peak = std::all_of(s.rows.begin(), s.rows.end(), [&](const ShearRow& r) {
+          return r.shear_stress < now.shear_stress;
+        });
         s.rows.push_back(now);
         ++s.rows_done;
         if (events.row) events.row(now);
-        const bool unloaded = now.normal_stress < 0.05 * top.servo.target_stress;
+        const double inertia = inertia_ratio(now, top->servo.target_stress);
+        if (new_peak && inertia > spec.inertia_bound && spec.inertia_bound > 0.0 &&
+            s.restart_point && s.restarts < spec.max_restarts) {
+          const std::string why = begin_again(m, spec, s, now, inertia);
+          top = &wall_named(m, "top");
+          if (events.phase_change) events.phase_change(why);
+          if (events.row) events.row(s.rows.front());
+          continue;
+        }
+        const bool unloaded = now.normal_stress < 0.05 * top->servo.target_stress;
         if (!unloaded || s.phase_steps <= s.ramp_steps) {
           s.unloaded_from = -1.0;
         } else if (s.unloaded_from < 0.0) {
@@ -323,7 +390,7 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
           std::ostringstream msg;
           msg << "the joint lost its load from " << s.unloaded_from * 1e3 << " to "
               << now.shear_displacement * 1e3 << " mm of shear (sigma_n " << now.normal_stress / 1e6
-              << " MPa against " << top.servo.target_stress / 1e6
+              << " MPa against " << top->servo.target_stress / 1e6
               << " MPa): the upper block fell or jumped, an instability, so the test stopped";
           throw ShearInstability(msg.str());
         }
@@ -331,7 +398,7 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
       if (s.rows_done >= spec.rows) {
         s.phase = Phase::done;
         for (Wall& w : m.walls) w.velocity.setZero();
-        top.servo.active = false;
+        top->servo.active = false;
         if (events.phase_change) events.phase_change("sheared");
         break;
       }
@@ -379,6 +446,8 @@ ShearSummary summarize_shear(const std::vector<ShearRow>& rows, const DirectShea
   out.cracks_off_joint = last.cracks_tension + last.cracks_shear - last.cracks_on_joint;
   out.gouge_particles = last.gouge_particles;
   out.peak_contact_area_ratio = rows[peak].contact_area_ratio;
+  out.peak_inertia_ratio = inertia_ratio(
+      rows[peak], spec.normal_stress + spec.normal_stiffness * rows[peak].normal_displacement);
   return out;
 }
 

@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -33,6 +34,13 @@ struct DirectShear {
   double consolidation_tolerance = 0.01; // relative error of sigma_n to end consolidation
   double equilibrium_ratio = 1e-2;       // and the unbalanced force ratio
   int64_t max_consolidation_steps = 200000;
+  // The quasi-static check: a curve row that sets a new peak of tau while the upper block's
+  // inertia, |sigma_n across the joint - sigma_n on the platen|, exceeds this share of the
+  // platen's target, is a peak the block's inertia made. The shear then begins again from the
+  // consolidated state, with twice the start-up when that row lay within it, or else at half
+  // the velocity, at most max_restarts times. 0 turns the check off.
+  double inertia_bound = 0.01;
+  int max_restarts = 4;
 };
 
 // One row of the shear curve (SI units). Displacements and stresses are the means over the
@@ -53,6 +61,8 @@ struct ShearRow {
   double contact_area_ratio = 0.0;
 };
 
+struct ShearRestartPoint;
+
 // Where a test stands: everything, besides the model, that decides what happens next, so a
 // run resumed from a checkpoint continues as the uninterrupted one.
 struct ShearProgress {
@@ -63,6 +73,8 @@ struct ShearProgress {
   double window_joint_stress = 0.0;       // and of the joint's
   double velocity = 0.0;                  // m/s of the upper half (fixed when shear begins)
   int64_t ramp_steps = 1;                 // steps of the start-up (fixed when shear begins)
+  double start_up = 0.0;                  // m: the start-up displacement (fixed when shear begins)
+  int restarts = 0;                       // times the shear began again (the quasi-static check)
   double shear_start_time = 0.0;          // s
   double upper_start_x = 0.0;             // m, the upper half's x- wall when shear began
   double platen_start_z = 0.0;            // m
@@ -77,6 +89,14 @@ struct ShearProgress {
                                // without load across the joint; -1 while it carries load
   int64_t row_steps = 0;
   std::vector<ShearRow> rows;
+  // The state and progress when shear began, where the quasi-static check begins the shear
+  // again (in memory only; a run layer that resumes keeps it beside its checkpoints).
+  std::shared_ptr<const ShearRestartPoint> restart_point;
+};
+
+struct ShearRestartPoint {
+  Model model;
+  ShearProgress progress;
 };
 
 // Builds the shear box around a jointed box specimen (which has no walls) and sets the
@@ -121,6 +141,9 @@ struct ShearSummary {
   int64_t cracks_tension = 0, cracks_shear = 0, cracks_on_joint = 0, cracks_off_joint = 0;
   int64_t gouge_particles = 0;          // at the end
   double peak_contact_area_ratio = 0.0; // at the peak's row
+  // |sigma_n across the joint - sigma_n on the platen| / the platen's target at the peak's row:
+  // the share of the load that went into the upper block's inertia (the quasi-static check).
+  double peak_inertia_ratio = 0.0;
 };
 
 // The figures of a finished curve. The dilation slope is a least-squares fit over a window

@@ -47,6 +47,7 @@ json options_json(const ShearRunOptions& o, bool series) {
           {"consolidation_tolerance", t.consolidation_tolerance},
           {"equilibrium_ratio", t.equilibrium_ratio},
           {"max_consolidation_steps", t.max_consolidation_steps},
+          {"inertia_bound", t.inertia_bound},
           {"frames", o.frames},
           {"checkpoint_every", o.checkpoint_every},
           {"energy", o.energy}};
@@ -70,6 +71,8 @@ ShearRunOptions options_from(const json& j, const fs::path& file) {
     t.consolidation_tolerance = j.at("consolidation_tolerance").get<double>();
     t.equilibrium_ratio = j.at("equilibrium_ratio").get<double>();
     t.max_consolidation_steps = j.at("max_consolidation_steps").get<int64_t>();
+    t.inertia_bound = j.value("inertia_bound", 0.0); // absent before the quasi-static check
+    if (!(t.inertia_bound >= 0.0)) throw std::runtime_error("bad inertia bound");
     o.frames = j.at("frames").get<int>();
     o.checkpoint_every = j.at("checkpoint_every").get<int64_t>();
     o.energy = j.value("energy", false); // absent before the energy budget
@@ -139,6 +142,8 @@ json progress_json(const ShearProgress& s) {
           {"unloaded_from_m", s.unloaded_from},
           {"velocity_m_per_s", s.velocity},
           {"ramp_steps", s.ramp_steps},
+          {"start_up_m", s.start_up},
+          {"restarts", s.restarts},
           {"shear_start_time_s", s.shear_start_time},
           {"upper_start_x_m", s.upper_start_x},
           {"platen_start_z_m", s.platen_start_z},
@@ -163,6 +168,8 @@ ShearProgress progress_from(const json& j, const fs::path& file) {
     s.unloaded_from = j.at("unloaded_from_m").get<double>();
     s.velocity = j.at("velocity_m_per_s").get<double>();
     s.ramp_steps = j.at("ramp_steps").get<int64_t>();
+    s.start_up = j.value("start_up_m", 0.0); // absent before the quasi-static check
+    s.restarts = j.value("restarts", 0);
     s.shear_start_time = j.at("shear_start_time_s").get<double>();
     s.upper_start_x = j.at("upper_start_x_m").get<double>();
     s.platen_start_z = j.at("platen_start_z_m").get<double>();
@@ -230,6 +237,12 @@ json summary_json(const ShearSummary& s, const ShearRunOptions& o, const ShearPr
               {"off_joint", s.cracks_off_joint}}},
             {"gouge_particles", s.gouge_particles},
             {"peak_contact_area_ratio", s.peak_contact_area_ratio},
+            {"peak_inertia_ratio", s.peak_inertia_ratio},
+            {"quasi_static", o.test.inertia_bound > 0.0
+                                 ? json(s.peak_inertia_ratio <= o.test.inertia_bound)
+                                 : json(nullptr)},
+            {"restarts", p.restarts},
+            {"start_up_m", p.start_up},
             {"specimen", fs::absolute(o.specimen).string()},
             {"joint_area_m2", joint_area},
             {"box_length_m", p.lower_length},
@@ -261,6 +274,7 @@ ShearSummary summary_from(const json& j, const fs::path& file) {
     s.cracks_off_joint = c.at("off_joint").get<int64_t>();
     s.gouge_particles = j.value("gouge_particles", int64_t{0}); // absent before run format 2
     s.peak_contact_area_ratio = j.value("peak_contact_area_ratio", 0.0); // before format 3
+    s.peak_inertia_ratio = j.value("peak_inertia_ratio", 0.0); // before the quasi-static check
     return s;
   } catch (const std::exception& e) {
     throw std::runtime_error(file.string() + ": corrupt summary (" + e.what() + ")");
@@ -362,6 +376,7 @@ struct MemberRun {
   ShearProgress s;
 
   fs::path progress_file() const { return dir / "checkpoint.json"; }
+  fs::path restart_state_file() const { return dir / "consolidated.vtp"; }
 
   // One atomic unit: the state under a name that carries its step, then the progress that
   // names it, last; a crash between the two leaves the previous pair whole. Then the states
@@ -372,9 +387,31 @@ struct MemberRun {
     json progress = progress_json(s);
     progress["state"] = state;
     progress["step"] = m.step;
+    if (s.restart_point) {
+      // Where the quasi-static check begins the shear again: written once, before the
+      // progress that names it.
+      if (!fs::exists(restart_state_file()))
+        save_model(restart_state_file(), s.restart_point->model);
+      progress["restart_point"] = progress_json(s.restart_point->progress);
+      progress["restart_point"]["step"] = s.restart_point->model.step;
+    }
     write_json(progress_file(), progress);
     remove_checkpoint_states(dir, state);
     write_file_atomic(dir / "curve.csv", curve_csv(s.rows));
+  }
+
+  std::shared_ptr<const ShearRestartPoint> load_restart_point(const json& progress) const {
+    if (!fs::exists(restart_state_file()))
+      throw std::runtime_error(progress_file().string() +
+                               ": corrupt checkpoint (its consolidated state " +
+                               restart_state_file().string() + " is missing)");
+    auto point = std::make_shared<ShearRestartPoint>();
+    point->progress = progress_from(progress["restart_point"], progress_file());
+    point->model = load_model(restart_state_file());
+    if (point->model.step != progress["restart_point"].value("step", int64_t{-1}))
+      throw std::runtime_error(progress_file().string() + ": corrupt checkpoint (" +
+                               restart_state_file().string() + " is of another step)");
+    return point;
   }
 
   // Frame f: the state, its ParaView companions (bonds, smooth joints, cracks, walls and the
@@ -403,6 +440,7 @@ struct MemberRun {
       const json progress = read_json(progress_file());
       s = progress_from(progress, progress_file());
       m = load_checkpoint_state(dir, progress, progress_file());
+      if (progress.contains("restart_point")) s.restart_point = load_restart_point(progress);
       if (log) log(tag + "resuming at step " + std::to_string(m.step));
     } else {
       m = load_model(o.specimen);
@@ -425,7 +463,8 @@ public:
                     r.normal_stress / 1e6, spec.normal_stress / 1e6, static_cast<long>(model.step));
       return line;
     }
-    if (shear_step_began_ < 0) shear_step_began_ = model.step, shear_began_ = Clock::now();
+    if (shear_step_began_ < 0 || p.restarts != restarts_)
+      shear_step_began_ = model.step, shear_began_ = Clock::now(), restarts_ = p.restarts;
     const double elapsed = std::chrono::duration<double>(Clock::now() - shear_began_).count();
     const int64_t done = model.step - shear_step_began_;
     const double eta = done > 0 ? elapsed / static_cast<double>(done) *
@@ -443,6 +482,7 @@ public:
 private:
   Clock::time_point shear_began_ = Clock::now();
   int64_t shear_step_began_ = -1;
+  int restarts_ = 0; // the pace is measured again when the shear begins again
 };
 
 // One normal stress in its own directory. Returns false when stopped early.
@@ -509,6 +549,7 @@ bool run_member(const fs::path& dir, const ShearRunOptions& o, Budget& budget, c
   write_json(summary_file, summary_json(out, o, run.s, joint_area_of(run.m), run.m.energy));
   fs::remove(run.progress_file());
   remove_checkpoint_states(dir, "");
+  fs::remove(run.restart_state_file());
   return true;
 }
 
