@@ -34,8 +34,9 @@ po::options_description options() {
       "it")("inertia-bound", po::value<double>()->default_value(0.01),
             "quasi-static check (a fraction, 0.01 = 1%): when a curve row that sets a new peak "
             "of tau has the upper block's inertia (the joint's sigma_n minus the platen's) above "
-            "this share of sigma_n, the shear begins again from the consolidated state with "
-            "twice the start-up (a row within it) or half the velocity, at most 4 times; 0: off")(
+            "this share of sigma_n, and no row within it rises higher within half a mean radius "
+            "of shear, the shear begins again from the consolidated state with twice the "
+            "start-up (a peak within it) or half the velocity, at most 4 times; 0: off")(
       "gap", po::value<std::string>(),
       "gap between the box halves beyond the joint's height range (length); default: 2.5 x the "
       "largest particle radius, so that no grain of one block reaches the rims of the other "

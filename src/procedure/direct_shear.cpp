@@ -238,7 +238,8 @@ int64_t start_up_steps(const ShearProgress& s, double dt) {
 
 // The share of the platen's target that the upper block's inertia carried over a row: the
 // joint and the platen hold the block between them, so what they differ by accelerates it.
-double inertia_ratio(const ShearRow& r, double target) {
+double inertia_ratio(const ShearRow& r, const DirectShear& spec) {
+  const double target = spec.normal_stress + spec.normal_stiffness * r.normal_displacement;
   return std::abs(r.normal_stress - r.platen_normal_stress) / target;
 }
 
@@ -249,20 +250,20 @@ std::shared_ptr<const ShearRestartPoint> restart_point_of(const Model& m, const 
   return point;
 }
 
-// The peak row carried too much of the block's inertia: the shear begins again from the
-// consolidated state, more gently. A block thrown up the asperities during the start-up is
-// thrown by the start (its speed at the onset of riding up), so the start-up doubles;
-// later, the velocity halves. Returns the line that says so.
-std::string begin_again(Model& m, const DirectShear& spec, ShearProgress& s, const ShearRow& row,
-                        double inertia) {
+// The peak row carried too much of the block's inertia and no row within the bound rose
+// above it: the shear begins again from the consolidated state, more gently. A block thrown
+// up the asperities during the start-up is thrown by the start (its speed at the onset of
+// riding up), so the start-up doubles; later, the velocity halves. Returns the line that
+// says so.
+std::string begin_again(Model& m, const DirectShear& spec, ShearProgress& s) {
+  const ShearRow peak = s.rows[static_cast<size_t>(s.suspect_row)];
   const std::shared_ptr<const ShearRestartPoint> point = s.restart_point;
   ShearProgress next = point->progress;
   next.restart_point = point;
   next.restarts = s.restarts + 1;
   next.velocity = s.velocity;
   next.start_up = s.start_up;
-  const bool in_start_up = row.shear_displacement < s.start_up;
-  if (in_start_up && 2.0 * s.start_up <= 0.5 * spec.shear_displacement)
+  if (s.suspect_since < s.start_up && 2.0 * s.start_up <= 0.5 * spec.shear_displacement)
     next.start_up *= 2.0;
   else
     next.velocity *= 0.5;
@@ -270,11 +271,11 @@ std::string begin_again(Model& m, const DirectShear& spec, ShearProgress& s, con
   next.ramp_steps = start_up_steps(next, m.dt);
   std::ostringstream msg;
   msg.precision(3);
-  msg << "the upper block's inertia carried " << 100.0 * inertia << "% of sigma_n at a peak ("
-      << row.shear_stress / 1e6 << " MPa at " << row.shear_displacement * 1e3 << " mm, bound "
-      << 100.0 * spec.inertia_bound << "%): shearing again from the "
-      << "consolidated state at " << next.velocity << " m/s with a start-up of "
-      << next.start_up * 1e3 << " mm";
+  msg << "the peak of " << peak.shear_stress / 1e6 << " MPa at " << peak.shear_displacement * 1e3
+      << " mm carried the upper block's inertia, " << 100.0 * inertia_ratio(peak, spec)
+      << "% of sigma_n (bound " << 100.0 * spec.inertia_bound
+      << "%): shearing again from the consolidated state at " << next.velocity
+      << " m/s with a start-up of " << next.start_up * 1e3 << " mm";
   s = std::move(next);
   return msg.str();
 }
@@ -372,10 +373,20 @@ void run_direct_shear(Model& m, const DirectShear& spec, ShearProgress& s,
         s.rows.push_back(now);
         ++s.rows_done;
         if (events.row) events.row(now);
-        const double inertia = inertia_ratio(now, top->servo.target_stress);
-        if (new_peak && inertia > spec.inertia_bound && spec.inertia_bound > 0.0 &&
-            s.restart_point && s.restarts < spec.max_restarts) {
-          const std::string why = begin_again(m, spec, s, now, inertia);
+        if (new_peak && inertia_ratio(now, spec) > spec.inertia_bound) {
+          if (s.suspect_row < 0) s.suspect_since = now.shear_displacement;
+          s.suspect_row = s.rows_done - 1;
+        } else if (new_peak) {
+          s.suspect_row = -1;
+        }
+        // A peak the block's inertia made stands unless a clean row soon rises above it.
+        const bool suspect_stands =
+            s.suspect_row >= 0 &&
+            (s.rows_done >= spec.rows ||
+             now.shear_displacement - s.suspect_since > 0.5 * mean_radius(m.particles));
+        if (suspect_stands && spec.inertia_bound > 0.0 && s.restart_point &&
+            s.restarts < spec.max_restarts) {
+          const std::string why = begin_again(m, spec, s);
           top = &wall_named(m, "top");
           if (events.phase_change) events.phase_change(why);
           if (events.row) events.row(s.rows.front());
@@ -446,8 +457,7 @@ ShearSummary summarize_shear(const std::vector<ShearRow>& rows, const DirectShea
   out.cracks_off_joint = last.cracks_tension + last.cracks_shear - last.cracks_on_joint;
   out.gouge_particles = last.gouge_particles;
   out.peak_contact_area_ratio = rows[peak].contact_area_ratio;
-  out.peak_inertia_ratio = inertia_ratio(
-      rows[peak], spec.normal_stress + spec.normal_stiffness * rows[peak].normal_displacement);
+  out.peak_inertia_ratio = inertia_ratio(rows[peak], spec);
   return out;
 }
 

@@ -36,9 +36,10 @@ struct DirectShear {
   int64_t max_consolidation_steps = 200000;
   // The quasi-static check: a curve row that sets a new peak of tau while the upper block's
   // inertia, |sigma_n across the joint - sigma_n on the platen|, exceeds this share of the
-  // platen's target, is a peak the block's inertia made. The shear then begins again from the
-  // consolidated state, with twice the start-up when that row lay within it, or else at half
-  // the velocity, at most max_restarts times. 0 turns the check off.
+  // platen's target, is a peak the block's inertia made. Unless a row within the bound rises
+  // above it within half a mean particle radius of shear (or the curve's end), the shear
+  // begins again from the consolidated state, with twice the start-up when that peak lay
+  // within it, or else at half the velocity, at most max_restarts times. 0 turns it off.
   double inertia_bound = 0.01;
   int max_restarts = 4;
 };
@@ -67,17 +68,20 @@ struct ShearRestartPoint;
 // run resumed from a checkpoint continues as the uninterrupted one.
 struct ShearProgress {
   enum class Phase { consolidate = 0, shear = 1, done = 2 } phase = Phase::consolidate;
-  int64_t phase_steps = 0;                // steps in the current phase
-  double window_stress = 0.0;             // sum of the platen's sigma_n over the current 100-step
-                                          // consolidation window
-  double window_joint_stress = 0.0;       // and of the joint's
-  double velocity = 0.0;                  // m/s of the upper half (fixed when shear begins)
-  int64_t ramp_steps = 1;                 // steps of the start-up (fixed when shear begins)
-  double start_up = 0.0;                  // m: the start-up displacement (fixed when shear begins)
-  int restarts = 0;                       // times the shear began again (the quasi-static check)
-  double shear_start_time = 0.0;          // s
-  double upper_start_x = 0.0;             // m, the upper half's x- wall when shear began
-  double platen_start_z = 0.0;            // m
+  int64_t phase_steps = 0;          // steps in the current phase
+  double window_stress = 0.0;       // sum of the platen's sigma_n over the current 100-step
+                                    // consolidation window
+  double window_joint_stress = 0.0; // and of the joint's
+  double velocity = 0.0;            // m/s of the upper half (fixed when shear begins)
+  int64_t ramp_steps = 1;           // steps of the start-up (fixed when shear begins)
+  double start_up = 0.0;            // m: the start-up displacement (fixed when shear begins)
+  int restarts = 0;                 // times the shear began again (the quasi-static check)
+  int suspect_row = -1;             // the peak row that carried too much inertia, until one within
+                                    // the bound rises above it; -1: none
+  double suspect_since = 0.0;       // m: the shear at the first such row since the last clean peak
+  double shear_start_time = 0.0;    // s
+  double upper_start_x = 0.0;       // m, the upper half's x- wall when shear began
+  double platen_start_z = 0.0;      // m
   double lower_length = 0.0, width = 0.0; // m, the box's inner size in plan
   int64_t cracks_before = 0;              // cracks present when the test began
   int rows_done = 0;                      // curve rows recorded

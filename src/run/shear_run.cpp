@@ -144,6 +144,8 @@ json progress_json(const ShearProgress& s) {
           {"ramp_steps", s.ramp_steps},
           {"start_up_m", s.start_up},
           {"restarts", s.restarts},
+          {"suspect_row", s.suspect_row},
+          {"suspect_since_m", s.suspect_since},
           {"shear_start_time_s", s.shear_start_time},
           {"upper_start_x_m", s.upper_start_x},
           {"platen_start_z_m", s.platen_start_z},
@@ -170,6 +172,8 @@ ShearProgress progress_from(const json& j, const fs::path& file) {
     s.ramp_steps = j.at("ramp_steps").get<int64_t>();
     s.start_up = j.value("start_up_m", 0.0); // absent before the quasi-static check
     s.restarts = j.value("restarts", 0);
+    s.suspect_row = j.value("suspect_row", -1);
+    s.suspect_since = j.value("suspect_since_m", 0.0);
     s.shear_start_time = j.at("shear_start_time_s").get<double>();
     s.upper_start_x = j.at("upper_start_x_m").get<double>();
     s.platen_start_z = j.at("platen_start_z_m").get<double>();
@@ -179,6 +183,8 @@ ShearProgress progress_from(const json& j, const fs::path& file) {
     s.rows_done = j.at("rows_done").get<int>();
     for (const auto& r : j.at("rows")) s.rows.push_back(row_from(r.get<std::vector<double>>()));
     if (static_cast<int>(s.rows.size()) != s.rows_done) throw std::runtime_error("rows missing");
+    if (s.suspect_row < -1 || s.suspect_row >= s.rows_done)
+      throw std::runtime_error("the suspect peak is no row");
     return s;
   } catch (const std::exception& e) {
     throw std::runtime_error(file.string() + ": corrupt checkpoint (" + e.what() + ")");
