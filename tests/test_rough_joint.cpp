@@ -67,6 +67,9 @@ TEST(RoughJoint, SawToothRidesUpAndDownItsTeethOverAWholeWavelength) {
   spec.shear_displacement = L;
   spec.step_displacement = 2e-4 * 4e-4;
   spec.rows = 160;
+  // The dilation against the geometry, not the peak: this pace (four times the default) is
+  // no quasi-static peak, and the check's restarts would only slow the test.
+  spec.inertia_bound = 0.0;
   const Result r = shear(std::move(m), spec);
   auto rigid = [&](double ds) { return std::tan(i) * std::min(ds, L - ds); };
   for (double f : {0.25, 0.5, 0.75}) {
@@ -137,6 +140,9 @@ TEST(RoughJoint, SinusoidRisesAsTwiceItsAmplitudeTimesTheSineOfPiDsOverTheWavele
   spec.shear_displacement = 0.5 * L;
   spec.step_displacement = 2e-4 * 4e-4;
   spec.rows = 80;
+  // The dilation against the geometry, not the peak: this pace (four times the default) is
+  // no quasi-static peak, and the check's restarts would only slow the test.
+  spec.inertia_bound = 0.0;
   const Result r = shear(std::move(m), spec);
   for (double f : {0.25, 0.5}) {
     const ShearRow& row = row_at(r.rows, f * L);
@@ -233,6 +239,9 @@ void dilates_as_rigid_mated_walls_at_most(double rmin) {
   spec.shear_displacement = 2e-3;
   spec.step_displacement = 2e-4 * rmin;
   spec.rows = 80;
+  // The dilation against the geometry, not the peak: this pace (four times the default) is
+  // no quasi-static peak, and the check's restarts would only slow the test.
+  spec.inertia_bound = 0.0;
   const Result r = shear(std::move(m), spec);
   for (double ds : {0.5e-3, 1e-3, 2e-3}) {
     const ShearRow& row = row_at(r.rows, ds);
