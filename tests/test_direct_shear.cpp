@@ -140,6 +140,12 @@ TEST(DirectShear, TheQuasiStaticCheckShearsAgainWhenThePeakIsTheBlocksInertia) {
   spec.shear_displacement = 5e-4;
   spec.rows = 50;
   spec.step_displacement = 8.0 * 5e-5 * 4e-4;
+  for (double bad : {-0.01, 1.0, std::nan("")}) {
+    DirectShear wrong = spec;
+    wrong.inertia_bound = bad;
+    Model z = start;
+    EXPECT_THROW(start_direct_shear(z, wrong), std::invalid_argument) << bad;
+  }
   Model a = start;
   make_bonds_unbreakable(a);
   ShearProgress checked = start_direct_shear(a, spec);

@@ -31,8 +31,8 @@ po::options_description options() {
       "start-up", po::value<std::string>(),
       "shear displacement over which the upper half speeds up smoothly to the velocity "
       "(length); default: half the mean particle radius. The quasi-static check may lengthen "
-      "it")("inertia-bound", po::value<double>()->default_value(0.01),
-            "quasi-static check (a fraction, 0.01 = 1%): when a curve row that sets a new peak "
+      "it")("inertia-bound", po::value<std::string>()->default_value("1%"),
+            "quasi-static check (a fraction: 0.01 or 1%): when a curve row that sets a new peak "
             "of tau has the upper block's inertia (the joint's sigma_n minus the platen's) above "
             "this share of sigma_n, and no row within it rises higher within half a mean radius "
             "of shear, the shear begins again from the consolidated state with twice the "
@@ -77,7 +77,7 @@ rj::ShearRunOptions run_options(const po::variables_map& vm) {
   if (vm.count("start-up"))
     o.test.ramp_displacement = rj::cli::quantity(vm, "start-up", rj::Dimension::length);
   if (vm.count("gap")) o.test.gap = rj::cli::quantity(vm, "gap", rj::Dimension::length);
-  o.test.inertia_bound = vm["inertia-bound"].as<double>();
+  o.test.inertia_bound = rj::cli::quantity(vm, "inertia-bound", rj::Dimension::dimensionless);
   if (!(o.test.inertia_bound >= 0.0 && o.test.inertia_bound < 1.0))
     throw std::invalid_argument(
         "--inertia-bound must be a fraction from 0 to below 1 (0.01 is 1%)");
