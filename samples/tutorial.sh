@@ -3,7 +3,7 @@
 # is a self-affine surface the project generates (Hurst 0.8, rms 0.5 mm, 40 x 30 mm at
 # 0.5 mm), written as binary STL in metres, then imported as any scan is: levelled, centred,
 # measured, cropped.
-# Usage: bash samples/tutorial.sh [OUT_DIR]  (about 3 minutes on 2 cores, once built)
+# Usage: bash samples/tutorial.sh [OUT_DIR]  (about 4 minutes on 2 cores, once built)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 bin=${RJ_BIN:-$here/../build/bin}
