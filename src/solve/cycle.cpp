@@ -536,9 +536,12 @@ private:
         continue;
       }
       if constexpr (!Tracked) {
-        if (k + lanes::width <= b && (c == wc.end() || c->particle >= k + lanes::width) &&
-            (late == late_.end() || *late >= k + lanes::width) &&
+        // A particle's wall contacts load it alone, so the four particles' contacts may all
+        // go before their motion: in a shear box a fifth of the particles touch a wall, and
+        // most runs of four hold one.
+        if (k + lanes::width <= b && (late == late_.end() || *late >= k + lanes::width) &&
             !((p_.flags[k] | p_.flags[k + 1] | p_.flags[k + 2] | p_.flags[k + 3]) & fixed_motion)) {
+          for (; c != wc.end() && c->particle < k + lanes::width; ++c) wall_update(*c, nullptr);
           move_four(k, mat_.damping);
           k += lanes::width - 1;
           continue;
@@ -597,9 +600,9 @@ private:
           0.5 * (p_.mass[k] * p_.v[k].squaredNorm() + p_.inertia[k] * p_.w[k].squaredNorm());
   }
 
-  // The motion of integrate() for particles k to k + 3, when no wall touches them and none
-  // has its motion prescribed, on their twelve coordinates at once: a vector array holds each
-  // particle's x, y, z after one another, so four particles' are three lanes, and each
+  // The motion of integrate() for particles k to k + 3, once their wall contacts have loaded
+  // them, when none has its motion prescribed, on their twelve coordinates at once: a vector array
+  // holds each particle's x, y, z after one another, so four particles' are three lanes, and each
   // particle's dt/m and dt/I is spread over its three coordinates. Each coordinate takes the
   // operations the scalar loop gives it, in the same order.
   void move_four(size_t k, double alpha) {
