@@ -537,8 +537,8 @@ private:
       }
       if constexpr (!Tracked) {
         // A particle's wall contacts load it alone, so the four particles' contacts may all
-        // go before their motion: in a shear box a fifth of the particles touch a wall, and
-        // most runs of four hold one.
+        // go before their motion: in a shear box a sixth of the particles are in reach of a wall,
+        // and most runs of four hold one.
         if (k + lanes::width <= b && (late == late_.end() || *late >= k + lanes::width) &&
             !((p_.flags[k] | p_.flags[k + 1] | p_.flags[k + 2] | p_.flags[k + 3]) & fixed_motion)) {
           for (; c != wc.end() && c->particle < k + lanes::width; ++c) wall_update(*c, nullptr);
