@@ -538,7 +538,7 @@ private:
       if constexpr (!Tracked) {
         // A particle's wall contacts load it alone, so the four particles' contacts may all
         // go before their motion: in a shear box a sixth of the particles are in reach of a wall,
-        // and most runs of four hold one.
+        // and many runs of four hold one.
         if (k + lanes::width <= b && (late == late_.end() || *late >= k + lanes::width) &&
             !((p_.flags[k] | p_.flags[k + 1] | p_.flags[k + 2] | p_.flags[k + 3]) & fixed_motion)) {
           for (; c != wc.end() && c->particle < k + lanes::width; ++c) wall_update(*c, nullptr);
@@ -615,16 +615,25 @@ private:
     auto store = [k](const Lane(&from)[n], std::vector<Vec3>& to) {
       std::memcpy(to[k].data(), from, sizeof(from));
     };
-    Lane f[n], t[n], v[n], w[n], x[n], frame[n], per_mass[n], per_inertia[n];
+    Lane f[n], t[n], v[n], w[n], x[n], frame[n];
     load(p_.f, f), load(p_.t, t), load(p_.v, v), load(p_.w, w), load(p_.x, x);
-    for (int e = 0; e < n * width; ++e) {
-      const size_t particle = k + e / 3;
-      per_mass[e / width][e % width] = dt_ / p_.mass[particle];
-      per_inertia[e / width][e % width] = dt_ / p_.inertia[particle];
-      const uint32_t cluster = frames_ ? in_.cluster[particle] : Interactions::no_cluster;
-      frame[e / width][e % width] =
-          cluster == Interactions::no_cluster ? 0.0 : in_.cluster_velocity[cluster][e % 3];
+    // dt/m and dt/I once per particle (a division each: they dominated the motion), then
+    // spread over the particle's three coordinates.
+    Lane mass, inertia;
+    for (int l = 0; l < width; ++l) mass[l] = p_.mass[k + l], inertia[l] = p_.inertia[k + l];
+    const Lane dt_per_mass = splat(dt_) / mass, dt_per_inertia = splat(dt_) / inertia;
+    const Mask spread[n] = {{0, 0, 0, 1}, {1, 1, 2, 2}, {2, 3, 3, 3}};
+    Lane per_mass[n], per_inertia[n];
+    for (int l = 0; l < n; ++l) {
+      per_mass[l] = __builtin_shuffle(dt_per_mass, spread[l]);
+      per_inertia[l] = __builtin_shuffle(dt_per_inertia, spread[l]);
     }
+    double frames[n * width] = {};
+    if (frames_)
+      for (int l = 0; l < width; ++l)
+        if (const uint32_t c = in_.cluster[k + l]; c != Interactions::no_cluster)
+          std::memcpy(frames + 3 * l, in_.cluster_velocity[c].data(), 3 * sizeof(double));
+    std::memcpy(frame, frames, sizeof(frame));
     // damped(): sign(v) as arithmetic, each load's component less alpha of its magnitude.
     auto sign = [](const Lane& u) {
       return select(u > 0.0, splat(1.0), splat(0.0)) - select(u < 0.0, splat(1.0), splat(0.0));
