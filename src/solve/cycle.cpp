@@ -7,6 +7,7 @@
 #include <cstring>
 #include <numbers>
 #include <omp.h>
+#include <stdexcept>
 #include <thread>
 #include <tuple>
 #include <utility>
@@ -74,9 +75,9 @@ struct MotionEnergy {
 // integrated; with Tracked, the energy budget kept as well (m.energy).
 template <bool Tracked> class Stepper {
 public:
-  explicit Stepper(Model& m)
-      : m_(m), p_(m.particles), in_(m.interactions), mat_(m.material), dt_(m.dt),
-        contact_inv_ratio_(1.0 / m.material.contact.stiffness_ratio),
+  explicit Stepper(Model& m, const WallSums& wall_sums = {})
+      : m_(m), wall_sums_(wall_sums), p_(m.particles), in_(m.interactions), mat_(m.material),
+        dt_(m.dt), contact_inv_ratio_(1.0 / m.material.contact.stiffness_ratio),
         bond_inv_ratio_(1.0 / m.material.bond.stiffness_ratio),
         joint_area_factor_(std::numbers::pi * m.material.bond.radius_multiplier *
                            m.material.bond.radius_multiplier),
@@ -698,22 +699,26 @@ private:
     // Summed in block order: the same whatever the thread count.
     m_.gouge_load_on_upper = leftover_gouge_load_;
     for (const Vec3& l : block_gouge_load_) m_.gouge_load_on_upper += l;
-    for (Wall& w : m_.walls) {
-      w.force.setZero();
-      w.contact_stiffness = 0.0;
-      w.contact_speed = 0.0;
-      w.contacts = 0;
+    if (wall_sums_) {
+      wall_sums_(m_); // a slab of a model: every slab's contacts, in their order
+    } else {
+      for (Wall& w : m_.walls) {
+        w.force.setZero();
+        w.contact_stiffness = 0.0;
+        w.contact_speed = 0.0;
+        w.contacts = 0;
+      }
+      // Sums in the fixed order of the contact list.
+      for (const WallContact& c : in_.wall_contacts) {
+        Wall& w = m_.walls[c.wall];
+        w.force -= c.force;
+        w.contact_stiffness += c.stiffness;
+        w.contact_speed += c.stiffness * p_.v[c.particle].dot(w.normal);
+        w.contacts += c.stiffness > 0.0 ? 1 : 0;
+      }
+      for (Wall& w : m_.walls)
+        if (w.contact_stiffness > 0.0) w.contact_speed /= w.contact_stiffness;
     }
-    // Sums in the fixed order of the contact list.
-    for (const WallContact& c : in_.wall_contacts) {
-      Wall& w = m_.walls[c.wall];
-      w.force -= c.force;
-      w.contact_stiffness += c.stiffness;
-      w.contact_speed += c.stiffness * p_.v[c.particle].dot(w.normal);
-      w.contacts += c.stiffness > 0.0 ? 1 : 0;
-    }
-    for (Wall& w : m_.walls)
-      if (w.contact_stiffness > 0.0) w.contact_speed /= w.contact_stiffness;
     update_servos(m_);
     if constexpr (Tracked) account_energy();
     for (Wall& w : m_.walls) w.point += w.velocity * dt_;
@@ -822,6 +827,7 @@ private:
   }
 
   Model& m_;
+  const WallSums& wall_sums_;
   Particles& p_;
   Interactions& in_;
   const Material& mat_;
@@ -854,6 +860,11 @@ void step(Model& m) {
     Stepper<true>(m).run();
   else
     Stepper<false>(m).run();
+}
+
+void step_as_slab(Model& m, const WallSums& wall_sums) {
+  if (m.energy.on) throw std::invalid_argument("a slab of a model keeps no energy budget");
+  Stepper<false>(m, wall_sums).run();
 }
 
 void cycle(Model& m, int64_t n) {

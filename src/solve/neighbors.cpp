@@ -287,16 +287,26 @@ double default_skin(const Particles& p) {
 }
 
 void rebuild_neighbors(Model& m, bool reorder_now) {
-  Particles& p = m.particles;
-  Interactions& in = m.interactions;
+  const Particles& p = m.particles;
+  const Interactions& in = m.interactions;
   // Histories of a stale list whose indices no longer match the particles are dropped.
   const bool lists_match =
       in.built || in.pairs.empty() ||
       std::all_of(in.pairs.begin(), in.pairs.end(), [&](const Pair& q) { return q.j < p.size(); });
-  const std::vector<ContactHistory> pair_hist =
-      lists_match ? pair_histories(m) : std::vector<ContactHistory>{};
-  const std::vector<ContactHistory> wall_hist =
-      lists_match ? wall_histories(m) : std::vector<ContactHistory>{};
+  if (!lists_match) {
+    rebuild_neighbors(m, reorder_now, {}, {});
+    return;
+  }
+  std::vector<ContactHistory> pair_hist = pair_histories(m), wall_hist = wall_histories(m);
+  rebuild_neighbors(m, reorder_now, std::move(pair_hist), std::move(wall_hist));
+}
+
+void rebuild_neighbors(Model& m, bool reorder_now, std::vector<ContactHistory> pair_hist,
+                       std::vector<ContactHistory> wall_hist) {
+  Particles& p = m.particles;
+  Interactions& in = m.interactions;
+  sort_histories(pair_hist);
+  sort_histories(wall_hist);
   if (m.skin <= 0.0) m.skin = default_skin(p);
   if (p.size() > 0 && reorder_now && m.reorder) {
     const double rmax = *std::max_element(p.r.begin(), p.r.end());
@@ -330,26 +340,22 @@ void restore_neighbors(Model& m, const std::vector<ContactHistory>& pairs,
   build_lists(m, p, w);
 }
 
+bool neighbors_stale(const Model& m, uint32_t begin, uint32_t end) {
+  const Interactions& in = m.interactions;
+  if (!in.built || in.wall_point_at_build.size() != m.walls.size()) return true;
+  const double limit = 0.25 * m.skin * m.skin;
+  double moved = 0.0;
+  const Particles& p = m.particles;
+#pragma omp parallel for reduction(max : moved) schedule(static) if (end - begin > 4096)
+  for (size_t k = begin; k < end; ++k) moved = std::max(moved, (p.x[k] - p.x_ref[k]).squaredNorm());
+  // Walls move too: a wall that has travelled half the skin may meet particles not listed.
+  for (size_t w = 0; w < m.walls.size(); ++w)
+    moved = std::max(moved, (m.walls[w].point - in.wall_point_at_build[w]).squaredNorm());
+  return moved > limit;
+}
+
 bool update_neighbors(Model& m) {
-  Interactions& in = m.interactions;
-  bool stale = !in.built;
-  if (!stale) {
-    const double limit = 0.25 * m.skin * m.skin;
-    double moved = 0.0;
-    const Particles& p = m.particles;
-#pragma omp parallel for reduction(max : moved) schedule(static) if (p.size() > 4096)
-    for (size_t k = 0; k < p.size(); ++k)
-      moved = std::max(moved, (p.x[k] - p.x_ref[k]).squaredNorm());
-    // Walls move too: a wall that has travelled half the skin may meet particles not listed.
-    if (in.wall_point_at_build.size() != m.walls.size()) {
-      stale = true;
-    } else {
-      for (size_t w = 0; w < m.walls.size(); ++w)
-        moved = std::max(moved, (m.walls[w].point - in.wall_point_at_build[w]).squaredNorm());
-    }
-    stale = stale || moved > limit;
-  }
-  if (!stale) return false;
+  if (!neighbors_stale(m, 0, static_cast<uint32_t>(m.particles.size()))) return false;
   rebuild_neighbors(m, true);
   return true;
 }

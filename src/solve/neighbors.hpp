@@ -11,6 +11,10 @@ namespace rj {
 // model.reorder and reorder_now are set. Recomputes the automatic time step.
 void rebuild_neighbors(Model& m, bool reorder_now);
 
+// Whether the lists must be rebuilt: nothing built yet, or one of the particles [begin, end)
+// or a wall has moved more than half the skin since the last build.
+bool neighbors_stale(const Model& m, uint32_t begin, uint32_t end);
+
 // Rebuilds when nothing is built yet or a particle or wall has moved more than half the
 // skin since the last build. Returns whether it rebuilt.
 bool update_neighbors(Model& m);
@@ -30,6 +34,11 @@ struct ContactHistory {
 };
 std::vector<ContactHistory> pair_histories(const Model& m);
 std::vector<ContactHistory> wall_histories(const Model& m);
+
+// rebuild_neighbors with the contact histories given (keyed by ids, in any order) instead of
+// the current lists': a model gathered from its slabs (solve/slab.hpp) has no lists of its own.
+void rebuild_neighbors(Model& m, bool reorder_now, std::vector<ContactHistory> pair_histories,
+                       std::vector<ContactHistory> wall_histories);
 
 // After loading a state: rebuilds exactly the lists of the last build (from the positions
 // and wall points recorded at that build and its blocks), with the given histories, and

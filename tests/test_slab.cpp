@@ -1,0 +1,215 @@
+// A model cut into slabs (solve/slab.hpp), each stepped by a process of its own, gives the
+// whole model's steps bit for bit. The processes here are threads of one process, linked by
+// an in-process stand-in for MPI; tests/scripts/slabs.sh runs the same over MPI ranks.
+#include <gtest/gtest.h>
+
+#include <barrier>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <omp.h>
+#include <thread>
+
+#include "procedure/benchmark.hpp"
+#include "procedure/bonding.hpp"
+#include "procedure/compression.hpp"
+#include "procedure/pack.hpp"
+#include "solve/cycle.hpp"
+#include "solve/neighbors.hpp"
+#include "solve/slab.hpp"
+#include "state/model_state.hpp"
+
+using namespace rj;
+
+namespace {
+
+std::filesystem::path temp_dir() {
+  struct Scratch {
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("rj_test_slab_" + std::to_string(::getpid()));
+    Scratch() { std::filesystem::create_directories(path); }
+    ~Scratch() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  };
+  static const Scratch scratch;
+  return scratch.path;
+}
+
+// A bonded packing of about 3,000 particles compressed between platens fast enough that bonds
+// break and the lists are built again within 2,000 steps; made once, each test copies it.
+const Model& bonded_packing() {
+  static const Model model = [] {
+    BoxPacking spec;
+    spec.rmin = 1e-3;
+    spec.size = Vec3(0.026, 0.026, 0.052);
+    spec.seed = 7;
+    spec.expansion_stages = 10;
+    spec.steps_per_stage = 100;
+    spec.max_settle_steps = 3000;
+    Material mat = benchmark_material();
+    Model m = pack_box(mat, spec);
+    install_bonds(m, 0.3e-3);
+    start_platen_compression(m, 2e-6);
+    update_neighbors(m);
+    return m;
+  }();
+  return model;
+}
+
+// count processes as threads, with MPI's two operations between them.
+class InProcessLinks {
+public:
+  explicit InProcessLinks(int count)
+      : count_(count), meet_(count), to_previous_(count), to_next_(count), posted_(count) {}
+
+  SlabLinks links(int index) {
+    SlabLinks l;
+    l.index = index;
+    l.count = count_;
+    l.swap_with_neighbours = [this, index](const std::vector<double>& to_previous,
+                                           const std::vector<double>& to_next) {
+      to_previous_[index] = to_previous;
+      to_next_[index] = to_next;
+      meet_.arrive_and_wait();
+      std::pair<std::vector<double>, std::vector<double>> got;
+      if (index > 0) got.first = to_next_[index - 1];
+      if (index + 1 < count_) got.second = to_previous_[index + 1];
+      meet_.arrive_and_wait();
+      return got;
+    };
+    l.gather_all = [this, index](const std::vector<char>& mine) {
+      posted_[index] = mine;
+      meet_.arrive_and_wait();
+      std::vector<std::vector<char>> all = posted_;
+      meet_.arrive_and_wait();
+      return all;
+    };
+    return l;
+  }
+
+private:
+  int count_;
+  std::barrier<> meet_;
+  std::vector<std::vector<double>> to_previous_, to_next_;
+  std::vector<std::vector<char>> posted_;
+};
+
+// The whole model after `steps` steps of `count` slabs, one thread each, as slab 0 gathers it.
+Model stepped_in_slabs(const Model& whole, int count, int64_t steps) {
+  InProcessLinks links(count);
+  Model result;
+  std::vector<std::thread> processes;
+  for (int k = 0; k < count; ++k)
+    processes.emplace_back([&, k] {
+      omp_set_num_threads(1);
+      const SlabLinks l = links.links(k);
+      Slab slab = cut_slab(whole, k, count);
+      cycle(slab, l, steps);
+      Model gathered = gather_whole(slab, l);
+      if (k == 0) result = std::move(gathered);
+    });
+  for (std::thread& t : processes) t.join();
+  return result;
+}
+
+template <class T> bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+std::string file_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+} // namespace
+
+// 2,000 steps of a bonded compression, with bonds breaking and the lists built again on the
+// way: in 2 and in 4 slabs, the particles' motion, every bond's forces, the cracks in their
+// order and the platens are those of the whole model to the bit, and the gathered model's
+// state file is the whole model's, byte for byte.
+TEST(Slabs, TwoAndFourSlabsStepAsTheWholeModelBitForBit) {
+  const Model& start = bonded_packing();
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  Model one = start;
+  cycle(one, 2000);
+  omp_set_num_threads(saved);
+  ASSERT_GT(one.cracks.size(), 20u) << "the test should break bonds";
+  ASSERT_GT(one.last_build_step, 0) << "the test should build the lists again";
+  const auto reference = temp_dir() / "whole.vtp";
+  save_model(reference, one);
+
+  for (int count : {2, 4}) {
+    SCOPED_TRACE(count);
+    const Model many = stepped_in_slabs(start, count, 2000);
+    ASSERT_EQ(many.particles.size(), one.particles.size());
+    EXPECT_TRUE(same_bits(many.particles.id, one.particles.id));
+    EXPECT_TRUE(same_bits(many.particles.x, one.particles.x));
+    EXPECT_TRUE(same_bits(many.particles.v, one.particles.v));
+    EXPECT_TRUE(same_bits(many.particles.w, one.particles.w));
+    EXPECT_TRUE(same_bits(many.particles.f, one.particles.f));
+    ASSERT_EQ(many.bonds.size(), one.bonds.size());
+    for (size_t k = 0; k < one.bonds.size(); ++k) {
+      ASSERT_EQ(std::memcmp(&many.bonds[k], &one.bonds[k], sizeof(ParallelBond)), 0) << k;
+    }
+    ASSERT_EQ(many.cracks.size(), one.cracks.size());
+    for (size_t k = 0; k < one.cracks.size(); ++k) {
+      EXPECT_EQ(many.cracks[k].id_i, one.cracks[k].id_i) << k;
+      EXPECT_EQ(many.cracks[k].id_j, one.cracks[k].id_j) << k;
+      EXPECT_EQ(many.cracks[k].step, one.cracks[k].step) << k;
+    }
+    for (size_t w = 0; w < one.walls.size(); ++w) {
+      EXPECT_EQ(std::memcmp(many.walls[w].point.data(), one.walls[w].point.data(), 24), 0);
+      EXPECT_EQ(std::memcmp(many.walls[w].force.data(), one.walls[w].force.data(), 24), 0);
+    }
+    EXPECT_EQ(many.step, one.step);
+    EXPECT_EQ(many.last_build_step, one.last_build_step);
+    const auto file = temp_dir() / ("slabs" + std::to_string(count) + ".vtp");
+    save_model(file, many);
+    EXPECT_TRUE(file_bytes(file) == file_bytes(reference)) << "the state files differ";
+  }
+}
+
+// Each slab holds about its share of the pairs and particles, and begins at an odd block.
+TEST(Slabs, SlabsBeginAtOddBlocksAndShareTheWork) {
+  const Model& whole = bonded_packing();
+  const Interactions& in = whole.interactions;
+  const std::vector<uint32_t> starts = slab_starts(whole, 4);
+  ASSERT_EQ(starts.size(), 3u);
+  double total = static_cast<double>(in.pairs.size() + whole.particles.size());
+  uint32_t before = 0;
+  for (size_t r = 0; r <= starts.size(); ++r) {
+    const uint32_t end = r < starts.size() ? starts[r] : in.block_begin.size() - 1;
+    if (r < starts.size()) {
+      EXPECT_EQ(starts[r] % 2, 1u);
+    }
+    const double work = (in.block_pairs[end] - in.block_pairs[before]) +
+                        (in.block_begin[end] - in.block_begin[before]);
+    // a layer of cells is a fourteenth of this box: a slab is a quarter give or take one
+    const double layer = total / static_cast<double>(in.block_begin.size() - 1);
+    EXPECT_NEAR(work, total / 4.0, 1.5 * layer) << "slab " << r;
+    before = end;
+  }
+}
+
+TEST(Slabs, WhatIsNotDecomposedYetIsRefusedInOneLine) {
+  Model with_energy = bonded_packing();
+  with_energy.energy.on = true;
+  try {
+    cut_slab(with_energy, 0, 2);
+    FAIL() << "an energy budget was decomposed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("energy budget"), std::string::npos) << e.what();
+  }
+  const Model& whole = bonded_packing();
+  const size_t layers = whole.interactions.block_begin.size() - 1;
+  try {
+    cut_slab(whole, 0, static_cast<int>(layers));
+    FAIL() << "more slabs than the layers allow";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("too few for"), std::string::npos) << e.what();
+  }
+}
