@@ -173,6 +173,39 @@ TEST(Slabs, TwoAndFourSlabsStepAsTheWholeModelBitForBit) {
   }
 }
 
+// A state that 4 slabs wrote (gathered) reads back into one process, which continues as if
+// the whole model had stepped there from the start; and the other way round.
+TEST(Slabs, AStateWrittenByFourSlabsContinuesInOneProcessAndBack) {
+  const Model& start = bonded_packing();
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  Model straight = start;
+  cycle(straight, 2000);
+  const auto reference = temp_dir() / "straight.vtp";
+  save_model(reference, straight);
+
+  const auto half = temp_dir() / "four-slabs-1000.vtp";
+  save_model(half, stepped_in_slabs(start, 4, 1000));
+  Model resumed = load_model(half);
+  cycle(resumed, 1000);
+  omp_set_num_threads(saved);
+  const auto file = temp_dir() / "resumed.vtp";
+  save_model(file, resumed);
+  EXPECT_TRUE(file_bytes(file) == file_bytes(reference)) << "4 slabs, then one process";
+
+  Model first_half = start;
+  omp_set_num_threads(1);
+  cycle(first_half, 1000);
+  omp_set_num_threads(saved);
+  const auto one_half = temp_dir() / "one-1000.vtp";
+  save_model(one_half, first_half);
+  const Model loaded = load_model(one_half);
+  Model in_slabs = stepped_in_slabs(loaded, 4, 1000);
+  const auto file2 = temp_dir() / "resumed-in-slabs.vtp";
+  save_model(file2, in_slabs);
+  EXPECT_TRUE(file_bytes(file2) == file_bytes(reference)) << "one process, then 4 slabs";
+}
+
 // Each slab holds about its share of the pairs and particles, and begins at an odd block.
 TEST(Slabs, SlabsBeginAtOddBlocksAndShareTheWork) {
   const Model& whole = bonded_packing();

@@ -5,11 +5,12 @@
 #include <filesystem>
 #include <omp.h>
 
-#include "state/model_state.hpp"
 #include "procedure/bonding.hpp"
 #include "procedure/compression.hpp"
 #include "solve/cycle.hpp"
 #include "solve/neighbors.hpp"
+#include "solve/slab.hpp"
+#include "state/model_state.hpp"
 
 namespace rj {
 
@@ -52,23 +53,42 @@ BenchmarkResult run_benchmark(const BenchmarkSpec& spec, const Progress& progres
   } else {
     m = pack_box(benchmark_material(), pack, nullptr, progress);
     install_bonds(m, spec.bond_gap * pack.rmin);
-    if (!spec.packing_file.empty()) save_model(spec.packing_file, m);
+    if (!spec.packing_file.empty() && (!spec.slabs || spec.slabs->index == 0))
+      save_model(spec.packing_file, m);
   }
-  // Quasi-static: an axial strain of 1e-7 per step.
-  start_platen_compression(m, 1e-7);
+  start_platen_compression(m, spec.strain_per_step);
   const auto t1 = std::chrono::steady_clock::now();
   out.genesis_s = std::chrono::duration<double>(t1 - t0).count();
   if (progress) progress("genesis done; timing the compression");
 
   if (spec.before_timing) spec.before_timing();
   int64_t builds = 0;
-  for (int64_t s = 0; s < spec.steps; ++s) {
-    const int64_t before = m.last_build_step;
-    step(m);
-    builds += m.last_build_step != before ? 1 : 0;
+  if (spec.slabs && spec.slabs->count > 1) {
+    // The lists are built as the first step would build them, then each process steps its
+    // slab; the whole model is gathered afterwards, untimed.
+    builds += update_neighbors(m) ? 1 : 0;
+    Slab slab = cut_slab(m, spec.slabs->index, spec.slabs->count);
+    for (int64_t s = 0; s < spec.steps; ++s) {
+      const int64_t before = slab.model.last_build_step;
+      step(slab, *spec.slabs);
+      builds += slab.model.last_build_step != before ? 1 : 0;
+    }
+    const auto t2 = std::chrono::steady_clock::now();
+    out.wall_s = std::chrono::duration<double>(t2 - t1).count();
+    if (spec.after_timing) spec.after_timing();
+    m = gather_whole(slab, *spec.slabs);
+    out.slabs = spec.slabs->count;
+  } else {
+    for (int64_t s = 0; s < spec.steps; ++s) {
+      const int64_t before = m.last_build_step;
+      step(m);
+      builds += m.last_build_step != before ? 1 : 0;
+    }
+    const auto t2 = std::chrono::steady_clock::now();
+    out.wall_s = std::chrono::duration<double>(t2 - t1).count();
+    if (spec.after_timing) spec.after_timing();
   }
-  const auto t2 = std::chrono::steady_clock::now();
-  out.wall_s = std::chrono::duration<double>(t2 - t1).count();
+  if (!spec.save_to.empty() && (!spec.slabs || spec.slabs->index == 0)) save_model(spec.save_to, m);
   out.particles = m.particles.size();
   out.steps = spec.steps;
   out.particle_steps_per_s = static_cast<double>(out.particles) * spec.steps / out.wall_s;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "procedure/pack.hpp"
+#include "solve/slab.hpp"
 
 namespace rj {
 
@@ -15,8 +16,14 @@ struct BenchmarkSpec {
   double ratio = 1.66;
   double bond_gap = 0.6; // bonding gap tolerance, as a fraction of rmin (coordination about 9)
   uint64_t seed = 1;
+  double strain_per_step = 1e-7; // axial strain of the platens per step (quasi-static)
   std::string packing_file; // if set: load the bonded packing from it, or make and save it there
   std::function<void()> before_timing; // called just before the timed loop (measurements)
+  std::function<void()> after_timing;  // and just after it, before the model is gathered or saved
+  // With several processes: the model is cut into one slab per process (solve/slab.hpp), and
+  // every process calls run_benchmark with its links.
+  const SlabLinks* slabs = nullptr;
+  std::string save_to; // if set: the whole model's state at the end (by the first process)
 };
 
 struct BenchmarkResult {
@@ -32,6 +39,7 @@ struct BenchmarkResult {
   size_t cracks = 0;
   double axial_stress_pa = 0.0; // on the top platen at the end
   int64_t neighbor_builds = 0;
+  int slabs = 1;
 };
 
 BenchmarkResult run_benchmark(const BenchmarkSpec& spec, const Progress& progress = {});

@@ -29,6 +29,8 @@ if [ "$mpi" = without ]; then
   done
   env OMPI_COMM_WORLD_SIZE=2 "$bin/rj-calibrate" --test ucs > out.txt 2> err.txt
   check "rj-calibrate refuses too" grep -q "built without MPI" err.txt
+  env OMPI_COMM_WORLD_SIZE=2 "$bin/rj-bench" --particles 100 -q > out.txt 2> err.txt
+  check "rj-bench refuses too" grep -q "built without MPI" err.txt
   exit $fail
 fi
 
@@ -74,4 +76,22 @@ check "calibration: no rank was ended early" bash -c "! grep -q 'stopped by' two
 check "calibration: material file identical on 2 ranks" cmp -s one.ini two.ini
 check "calibration: report identical on 2 ranks" cmp -s one.json two.json
 check "calibration: printed rows identical" cmp -s one.txt two.txt
+
+# One model cut into a slab per rank (solve/slab.hpp): a bonded compression fast enough to
+# break bonds and build the lists again, on 1, 2 and 4 ranks (4 oversubscribe 2 cores), writes
+# the same state file, byte for byte.
+bench=(--particles 3000 --steps 3000 --strain-per-step 2e-6 --threads 1 -q --packing pack.vtp)
+"$bin/rj-bench" --particles 3000 --steps 1 --threads 1 -q --packing pack.vtp > /dev/null || exit 1
+"$bin/rj-bench" "${bench[@]}" --save slabs1.vtp > slabs1.json || exit 1
+for n in 2 4; do
+  mpirun -n $n "$bin/rj-bench" "${bench[@]}" --save slabs$n.vtp > slabs$n.json || exit 1
+  check "slabs: $n ranks write the state of one process" cmp -s slabs1.vtp slabs$n.vtp
+  check "slabs: $n ranks report themselves" grep -q "\"ranks\":$n" slabs$n.json
+  for key in cracks neighbor_builds axial_stress_pa; do
+    check "slabs: $key on $n ranks as in one process" \
+      test "$(grep -o "\"$key\":[^,}]*" slabs1.json)" = "$(grep -o "\"$key\":[^,}]*" slabs$n.json)"
+  done
+done
+check "slabs: the test breaks bonds" bash -c "! grep -q '\"cracks\":0,' slabs1.json"
+check "slabs: the test builds the lists again" bash -c "! grep -q '\"neighbor_builds\":1,' slabs1.json"
 exit $fail

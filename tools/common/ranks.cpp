@@ -46,9 +46,78 @@ void gather_tasks(std::vector<double>& values, size_t block, int index, int coun
     next[r] += block;
   }
 }
+
+// Sends to the neighbouring ranks and receives what they send, whatever its length.
+std::pair<std::vector<double>, std::vector<double>>
+swap_with_neighbours(const std::vector<double>& to_previous, const std::vector<double>& to_next,
+                     int index, int count) {
+  constexpr int tag = 17;
+  MPI_Request sent[2];
+  int sends = 0;
+  if (index > 0)
+    MPI_Isend(to_previous.data(), static_cast<int>(to_previous.size()), MPI_DOUBLE, index - 1, tag,
+              MPI_COMM_WORLD, &sent[sends++]);
+  if (index + 1 < count)
+    MPI_Isend(to_next.data(), static_cast<int>(to_next.size()), MPI_DOUBLE, index + 1, tag,
+              MPI_COMM_WORLD, &sent[sends++]);
+  auto receive = [](int from) {
+    MPI_Status status;
+    MPI_Probe(from, tag, MPI_COMM_WORLD, &status);
+    int n = 0;
+    MPI_Get_count(&status, MPI_DOUBLE, &n);
+    std::vector<double> got(static_cast<size_t>(n));
+    MPI_Recv(got.data(), n, MPI_DOUBLE, from, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    return got;
+  };
+  std::pair<std::vector<double>, std::vector<double>> got;
+  if (index > 0) got.first = receive(index - 1);
+  if (index + 1 < count) got.second = receive(index + 1);
+  MPI_Waitall(sends, sent, MPI_STATUSES_IGNORE);
+  return got;
+}
+
+std::vector<std::vector<char>> gather_all(const std::vector<char>& mine, int count) {
+  const int size = static_cast<int>(mine.size());
+  std::vector<int> sizes(static_cast<size_t>(count)), displs(static_cast<size_t>(count), 0);
+  MPI_Allgather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  for (int r = 1; r < count; ++r) displs[r] = displs[r - 1] + sizes[r - 1];
+  std::vector<char> all(static_cast<size_t>(displs[count - 1] + sizes[count - 1]));
+  MPI_Allgatherv(mine.data(), size, MPI_CHAR, all.data(), sizes.data(), displs.data(), MPI_CHAR,
+                 MPI_COMM_WORLD);
+  std::vector<std::vector<char>> out(static_cast<size_t>(count));
+  for (int r = 0; r < count; ++r)
+    out[r].assign(all.begin() + displs[r], all.begin() + displs[r] + sizes[r]);
+  return out;
+}
 #endif
 
 } // namespace
+
+SlabLinks Ranks::slab_links() const {
+  SlabLinks links;
+  links.index = share_.index;
+  links.count = share_.count;
+#ifdef RJ_WITH_MPI
+  if (share_.count > 1) {
+    links.swap_with_neighbours = [index = share_.index,
+                                  count = share_.count](const std::vector<double>& to_previous,
+                                                        const std::vector<double>& to_next) {
+      return swap_with_neighbours(to_previous, to_next, index, count);
+    };
+    links.gather_all = [count = share_.count](const std::vector<char>& mine) {
+      return gather_all(mine, count);
+    };
+    return links;
+  }
+#endif
+  links.swap_with_neighbours = [](const std::vector<double>&, const std::vector<double>&) {
+    return std::pair<std::vector<double>, std::vector<double>>{};
+  };
+  links.gather_all = [](const std::vector<char>& mine) {
+    return std::vector<std::vector<char>>{mine};
+  };
+  return links;
+}
 
 Ranks::Ranks(int& argc, char**& argv) {
 #ifdef RJ_WITH_MPI

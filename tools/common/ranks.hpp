@@ -4,6 +4,7 @@
 // rj-calibrate a trial's seeds between them (rj::ProcessShare); every rank runs its own
 // OpenMP threads.
 #include "model/process_share.hpp"
+#include "solve/slab.hpp"
 
 namespace rj::cli {
 
@@ -29,6 +30,10 @@ public:
   }
   // The share with MPI's collectives (MPI_Barrier, MPI_Allgatherv).
   const ProcessShare& share() const { return share_; }
+
+  // The links between the slabs of one model, one slab per rank (MPI_Isend and MPI_Recv with
+  // the neighbouring ranks, MPI_Allgatherv); alone, a single slab's.
+  SlabLinks slab_links() const;
 
   // Ends every rank (MPI_Abort) after an error in one, which the others would wait for at
   // their next collective; does nothing alone.
