@@ -11,6 +11,7 @@
 #include <omp.h>
 #include <thread>
 
+#include "detect/neighbor_pairs.hpp"
 #include "procedure/benchmark.hpp"
 #include "procedure/bonding.hpp"
 #include "procedure/compression.hpp"
@@ -39,7 +40,9 @@ std::filesystem::path temp_dir() {
 }
 
 // A bonded packing of about 3,000 particles compressed between platens fast enough that bonds
-// break and the lists are built again within 2,000 steps; made once, each test copies it.
+// break and the lists are built again within 2,000 steps; made once, each test copies it. A
+// few dozen bonds join particles farther apart along the long axis than a layer of cells, so
+// that their pairs reach beyond the next layer (in rj-bench's packings a few do).
 const Model& bonded_packing() {
   static const Model model = [] {
     BoxPacking spec;
@@ -52,6 +55,19 @@ const Model& bonded_packing() {
     Material mat = benchmark_material();
     Model m = pack_box(mat, spec);
     install_bonds(m, 0.3e-3);
+    const Particles& p = m.particles;
+    const double rmax = *std::max_element(p.r.begin(), p.r.end());
+    int long_bonds = 0;
+    for (const auto& [i, j] : neighbor_pairs(p.x, p.r, 2.0e-3)) {
+      const Vec3 d = p.x[j] - p.x[i];
+      if (std::abs(d.z()) < 2.0 * rmax + 0.5e-3 || long_bonds == 400) continue;
+      ParallelBond bond;
+      bond.i = i, bond.j = j;
+      bond.tensile_strength = mat.bond.tensile_mean;
+      bond.shear_strength = mat.bond.shear_mean;
+      m.bonds.push_back(bond);
+      ++long_bonds;
+    }
     start_platen_compression(m, 2e-6);
     update_neighbors(m);
     return m;
@@ -139,6 +155,12 @@ TEST(Slabs, TwoAndFourSlabsStepAsTheWholeModelBitForBit) {
   omp_set_num_threads(saved);
   ASSERT_GT(one.cracks.size(), 20u) << "the test should break bonds";
   ASSERT_GT(one.last_build_step, 0) << "the test should build the lists again";
+  const Interactions& in = start.interactions;
+  ASSERT_GT(in.pairs.size(), in.block_pairs.back() + 10)
+      << "the test should have pairs beyond the next layer";
+  size_t far = 0;
+  for (int k = 0; k < 4; ++k) far += cut_slab(start, k, 4).far_ghosts.size();
+  ASSERT_GT(far, 0u) << "the test should have pairs that reach into the slab after the next";
   const auto reference = temp_dir() / "whole.vtp";
   save_model(reference, one);
 

@@ -65,16 +65,6 @@ uint64_t id_key(uint32_t a, uint32_t b) {
   return (static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
 }
 
-// The slab's own blocks, in its model's blocks: after the ghost block before it, if any, and
-// before the ghost block after it, if any.
-size_t first_owned_block(const Slab& s) {
-  return s.index > 0 ? 1 : 0;
-}
-size_t last_owned_block(const Slab& s) {
-  const size_t blocks = s.model.interactions.block_begin.size() - 1;
-  return s.index + 1 < s.count ? blocks - 2 : blocks - 1;
-}
-
 // The whole model without its neighbour lists, and the contact histories those lists held.
 struct Gathered {
   Model whole;
@@ -90,23 +80,24 @@ Gathered gather(const Slab& s, const SlabLinks& links) {
   const Particles& p = m.particles;
   const Interactions& in = m.interactions;
   Bytes out;
-  out.put<uint64_t>(s.first_particle + s.owned_begin);
+  out.put<uint64_t>(s.whole_index(s.owned_begin));
   const size_t a = s.owned_begin, b = s.owned_end;
   out.put_range(p.x, a, b), out.put_range(p.v, a, b), out.put_range(p.w, a, b);
   out.put_range(p.f, a, b), out.put_range(p.t, a, b), out.put_range(p.x0, a, b);
   out.put_range(p.x_ref, a, b), out.put_range(p.r, a, b), out.put_range(p.mass, a, b);
   out.put_range(p.inertia, a, b), out.put_range(p.id, a, b), out.put_range(p.flags, a, b);
   out.put_range(p.side, a, b), out.put_range(p.joint_distance, a, b);
-  // The bonds and contact histories of the pairs this slab owns; those of the ghost block's
-  // pairs before them are the previous slab's.
+  // The bonds and contact histories of the pairs this slab owns (those of its particles i);
+  // the others' are a neighbour's.
   std::vector<uint32_t> bond_at;
   std::vector<ParallelBond> bonds;
   std::vector<ContactHistory> pair_hist;
-  for (size_t q = s.owned_pairs_begin; q < in.pairs.size(); ++q) {
+  for (size_t q = 0; q < in.pairs.size(); ++q) {
     const Pair& pair = in.pairs[q];
+    if (!s.owns(pair.i)) continue;
     if (pair.bond >= 0) {
       ParallelBond bond = m.bonds[static_cast<size_t>(pair.bond)];
-      bond.i += s.first_particle, bond.j += s.first_particle;
+      bond.i = s.whole_index(bond.i), bond.j = s.whole_index(bond.j);
       bonds.push_back(bond);
       bond_at.push_back(s.bond_index[static_cast<size_t>(pair.bond)]);
     }
@@ -182,21 +173,21 @@ Gathered gather(const Slab& s, const SlabLinks& links) {
   return g;
 }
 
-// The positions and velocities of particles [a, b), for the neighbouring slab's ghosts.
-std::vector<double> motion_of(const Particles& p, size_t a, size_t b) {
+// The positions and velocities of the particles listed, for a neighbouring slab's ghosts.
+std::vector<double> motion_of(const Particles& p, const std::vector<uint32_t>& list) {
   std::vector<double> out;
-  out.reserve(9 * (b - a));
-  for (size_t k = a; k < b; ++k)
+  out.reserve(9 * list.size());
+  for (uint32_t k : list)
     for (const Vec3* v : {&p.x[k], &p.v[k], &p.w[k]})
       out.insert(out.end(), v->data(), v->data() + 3);
   return out;
 }
 
-void set_motion(Particles& p, size_t a, size_t b, const std::vector<double>& in) {
-  if (in.size() != 9 * (b - a))
-    throw std::runtime_error("slab: a neighbour sent the ghosts of another block");
+void set_motion(Particles& p, const std::vector<uint32_t>& list, const std::vector<double>& in) {
+  if (in.size() != 9 * list.size())
+    throw std::runtime_error("slab: a neighbour sent the motion of other ghosts");
   const double* d = in.data();
-  for (size_t k = a; k < b; ++k)
+  for (uint32_t k : list)
     for (Vec3* v : {&p.x[k], &p.v[k], &p.w[k]}) {
       *v = Vec3(d[0], d[1], d[2]);
       d += 3;
@@ -241,7 +232,7 @@ void sum_every_slabs_wall_contacts(Model& m, const SlabLinks& links) {
 }
 
 // The cracks of the step just taken: each bond that broke is recorded by the slab that owns
-// its pair (the ghost block's pairs before the slab's own are the previous slab's).
+// its pair (a neighbour's pairs are computed here too, to load this slab's particles).
 void keep_own_cracks(Slab& s, size_t recorded_before) {
   Model& m = s.model;
   if (m.cracks.size() == recorded_before) return;
@@ -254,7 +245,7 @@ void keep_own_cracks(Slab& s, size_t recorded_before) {
     s.known_broken[k] = true;
     if (next >= fresh.size()) throw std::logic_error("slab: a broken bond without its crack");
     const Crack& c = fresh[next++];
-    if (m.bonds[k].i < s.owned_begin) continue; // the previous slab's pair
+    if (!s.owns(m.bonds[k].i)) continue; // a neighbour's pair
     m.cracks.push_back(c);
     s.crack_bond.push_back(s.bond_index[k]);
   }
@@ -292,6 +283,56 @@ std::vector<uint32_t> slab_starts(const Model& whole, int count) {
   return starts;
 }
 
+namespace {
+
+// Where the slabs of the whole model lie: each one's blocks [start[r], start[r + 1]).
+struct SlabPlan {
+  std::vector<uint32_t> start;
+  const Model& whole;
+
+  // Slab r's own particles, [begin, end) of the whole model.
+  uint32_t begin(int r) const { return whole.interactions.block_begin[start[r]]; }
+  uint32_t end(int r) const { return whole.interactions.block_begin[start[r + 1]]; }
+  int count() const { return static_cast<int>(start.size()) - 1; }
+  // The blocks slab r holds: its own, with the ghost block on either side.
+  size_t first_block(int r) const { return r > 0 ? start[r] - 1 : start[r]; }
+  size_t end_block(int r) const { return r + 1 < count() ? start[r + 1] + 1 : start[r + 1]; }
+
+  // The ghosts slab r receives from slab r - 1 and from slab r + 1, by the whole model's index
+  // in increasing order: the ghost block on that side, and the far particles of pairs beyond
+  // the next block that act on its own particles.
+  std::pair<std::vector<uint32_t>, std::vector<uint32_t>> ghosts(int r) const {
+    const Interactions& in = whole.interactions;
+    std::vector<uint32_t> previous, next;
+    if (r > 0)
+      for (uint32_t k = in.block_begin[first_block(r)]; k < begin(r); ++k) previous.push_back(k);
+    if (r + 1 < count())
+      for (uint32_t k = end(r); k < in.block_begin[end_block(r)]; ++k) next.push_back(k);
+    const uint32_t held_begin = in.block_begin[first_block(r)];
+    const uint32_t held_end = in.block_begin[end_block(r)];
+    for (size_t q = in.block_pairs.back(); q < in.pairs.size(); ++q) {
+      const Pair& pair = in.pairs[q];
+      for (const auto& [own, other] : {std::pair(pair.i, pair.j), std::pair(pair.j, pair.i)}) {
+        if (own < begin(r) || own >= end(r) || (other >= held_begin && other < held_end)) continue;
+        const bool before = other < begin(r);
+        if ((before && (r == 0 || other < begin(r - 1))) ||
+            (!before && (r + 1 == count() || other >= end(r + 1)))) {
+          throw std::invalid_argument(
+              "a pair of the model reaches beyond the next slab: use fewer slabs");
+        }
+        (before ? previous : next).push_back(other);
+      }
+    }
+    for (std::vector<uint32_t>* list : {&previous, &next}) {
+      std::sort(list->begin(), list->end());
+      list->erase(std::unique(list->begin(), list->end()), list->end());
+    }
+    return {previous, next};
+  }
+};
+
+} // namespace
+
 Slab cut_slab(const Model& whole, int index, int count) {
   const Interactions& win = whole.interactions;
   if (!win.built)
@@ -300,18 +341,13 @@ Slab cut_slab(const Model& whole, int index, int count) {
     throw std::invalid_argument("a model with a joint is not decomposed into slabs yet");
   if (whole.energy.on)
     throw std::invalid_argument("a model that keeps an energy budget is not decomposed yet");
-  if (win.block_pairs.back() != win.pairs.size())
-    throw std::invalid_argument(
-        "the model has pairs that reach beyond the next layer of cells: not decomposed yet");
   if (index < 0 || index >= count) throw std::invalid_argument("cut_slab: no such slab");
   const size_t blocks = win.block_begin.size() - 1;
-  std::vector<uint32_t> starts = slab_starts(whole, count);
-  starts.insert(starts.begin(), 0);
-  starts.push_back(static_cast<uint32_t>(blocks));
-  const size_t own_first = starts[index], own_end = starts[index + 1];
-  const size_t g0 = index > 0 ? own_first - 1 : own_first;     // with the ghost block before
-  const size_t g1 = index + 1 < count ? own_end + 1 : own_end; // and after: blocks [g0, g1)
-  const size_t pair_blocks_end = own_end;                      // the ghost after has no pairs
+  SlabPlan plan{slab_starts(whole, count), whole};
+  plan.start.insert(plan.start.begin(), 0);
+  plan.start.push_back(static_cast<uint32_t>(blocks));
+  const size_t g0 = plan.first_block(index), g1 = plan.end_block(index); // blocks [g0, g1)
+  const size_t own_end = plan.start[index + 1]; // the ghost block after has no pairs here
 
   Slab s;
   s.index = index, s.count = count;
@@ -322,8 +358,28 @@ Slab cut_slab(const Model& whole, int index, int count) {
   s.cracks_before = whole.cracks;
   const uint32_t p0 = win.block_begin[g0], p1 = win.block_begin[g1];
   s.first_particle = p0;
-  s.owned_begin = win.block_begin[own_first] - p0;
-  s.owned_end = win.block_begin[own_end] - p0;
+  s.block_particles = p1 - p0;
+  s.owned_begin = plan.begin(index) - p0;
+  s.owned_end = plan.end(index) - p0;
+  const auto [from_previous, from_next] = plan.ghosts(index);
+  for (const std::vector<uint32_t>* list : {&from_previous, &from_next})
+    for (uint32_t k : *list)
+      if (k < p0 || k >= p1) s.far_ghosts.push_back(k);
+  std::sort(s.far_ghosts.begin(), s.far_ghosts.end());
+  auto local = [&](uint32_t k) {
+    if (k >= p0 && k < p1) return k - p0;
+    const auto at = std::lower_bound(s.far_ghosts.begin(), s.far_ghosts.end(), k);
+    if (at == s.far_ghosts.end() || *at != k)
+      throw std::logic_error("slab: a particle the slab does not hold");
+    return s.block_particles + static_cast<uint32_t>(at - s.far_ghosts.begin());
+  };
+  for (uint32_t k : from_previous) s.receive_previous.push_back(local(k));
+  for (uint32_t k : from_next) s.receive_next.push_back(local(k));
+  // What the neighbours receive from this slab, as they list it.
+  if (index > 0)
+    for (uint32_t k : plan.ghosts(index - 1).second) s.send_previous.push_back(local(k));
+  if (index + 1 < count)
+    for (uint32_t k : plan.ghosts(index + 1).first) s.send_next.push_back(local(k));
 
   Model& m = s.model;
   m.walls = whole.walls;
@@ -335,36 +391,48 @@ Slab cut_slab(const Model& whole, int index, int count) {
   m.seed = whole.seed, m.last_build_step = whole.last_build_step;
   const Particles& wp = whole.particles;
   Particles& p = m.particles;
-  auto part = [&](auto& to, const auto& from) { to.assign(from.begin() + p0, from.begin() + p1); };
+  auto part = [&](auto& to, const auto& from) {
+    to.assign(from.begin() + p0, from.begin() + p1);
+    for (uint32_t k : s.far_ghosts) to.push_back(from[k]);
+  };
   part(p.x, wp.x), part(p.v, wp.v), part(p.w, wp.w), part(p.f, wp.f), part(p.t, wp.t);
   part(p.x0, wp.x0), part(p.x_ref, wp.x_ref), part(p.r, wp.r), part(p.mass, wp.mass);
   part(p.inertia, wp.inertia), part(p.id, wp.id), part(p.flags, wp.flags), part(p.side, wp.side);
   part(p.joint_distance, wp.joint_distance);
   for (const AppliedLoad& l : whole.loads)
     if (l.particle >= p0 && l.particle < p1) {
-      AppliedLoad local = l;
-      local.particle -= p0;
-      m.loads.push_back(local);
+      AppliedLoad load = l;
+      load.particle -= p0;
+      m.loads.push_back(load);
     }
 
-  // The pairs of blocks [g0, pair_blocks_end), their bonds kept in the whole model's order.
+  // The pairs of blocks [g0, own_end), then the pairs beyond the next block that act on the
+  // slab's own particles, in the whole model's order; their bonds in the whole model's order.
   Interactions& in = m.interactions;
-  const uint32_t q0 = win.block_pairs[g0], q1 = win.block_pairs[pair_blocks_end];
+  std::vector<uint32_t> pairs;
+  for (uint32_t q = win.block_pairs[g0]; q < win.block_pairs[own_end]; ++q) pairs.push_back(q);
+  const size_t block_pairs = pairs.size();
+  for (size_t q = win.block_pairs.back(); q < win.pairs.size(); ++q) {
+    const Pair& pair = win.pairs[q];
+    if ((pair.i >= plan.begin(index) && pair.i < plan.end(index)) ||
+        (pair.j >= plan.begin(index) && pair.j < plan.end(index)))
+      pairs.push_back(static_cast<uint32_t>(q));
+  }
   std::vector<uint32_t> bonds;
-  for (uint32_t q = q0; q < q1; ++q)
+  for (uint32_t q : pairs)
     if (win.pairs[q].bond >= 0) bonds.push_back(static_cast<uint32_t>(win.pairs[q].bond));
   std::sort(bonds.begin(), bonds.end());
   s.bond_index = bonds;
   for (uint32_t k : bonds) {
     ParallelBond b = whole.bonds[k];
-    b.i -= p0, b.j -= p0;
+    b.i = local(b.i), b.j = local(b.j);
     m.bonds.push_back(b);
     s.known_broken.push_back(!b.intact());
   }
-  in.pairs.reserve(q1 - q0);
-  for (uint32_t q = q0; q < q1; ++q) {
+  in.pairs.reserve(pairs.size());
+  for (uint32_t q : pairs) {
     Pair pair = win.pairs[q];
-    pair.i -= p0, pair.j -= p0;
+    pair.i = local(pair.i), pair.j = local(pair.j);
     if (pair.bond >= 0)
       pair.bond = static_cast<int32_t>(
           std::lower_bound(bonds.begin(), bonds.end(), static_cast<uint32_t>(pair.bond)) -
@@ -372,16 +440,17 @@ Slab cut_slab(const Model& whole, int index, int count) {
     in.pairs.push_back(pair);
     in.contacts.push_back(win.contacts[q]);
   }
-  s.owned_pairs_begin = win.block_pairs[own_first] - q0;
+  const uint32_t q0 = win.block_pairs[g0];
   for (size_t b = g0; b <= g1; ++b) in.block_begin.push_back(win.block_begin[b] - p0);
   for (size_t b = g0; b <= g1; ++b)
-    in.block_pairs.push_back(win.block_pairs[std::min(b, pair_blocks_end)] - q0);
+    in.block_pairs.push_back(
+        std::min(win.block_pairs[std::min(b, own_end)] - q0, static_cast<uint32_t>(block_pairs)));
   // The wall contacts of the slab's own particles (a ghost's motion is dropped).
   for (const WallContact& c : win.wall_contacts)
-    if (c.particle >= win.block_begin[own_first] && c.particle < win.block_begin[own_end]) {
-      WallContact local = c;
-      local.particle -= p0;
-      in.wall_contacts.push_back(local);
+    if (c.particle >= plan.begin(index) && c.particle < plan.end(index)) {
+      WallContact contact = c;
+      contact.particle -= p0;
+      in.wall_contacts.push_back(contact);
     }
   in.wall_point_at_build = win.wall_point_at_build;
   in.built = true;
@@ -402,15 +471,10 @@ void step(Slab& s, const SlabLinks& links) {
     s = cut_slab(g.whole, s.index, s.count);
   }
   // The ghosts' positions and velocities after the last step, from their owners.
-  const std::vector<uint32_t>& blocks = m.interactions.block_begin;
-  const size_t first = first_owned_block(s), last = last_owned_block(s);
   const auto [from_previous, from_next] = links.swap_with_neighbours(
-      s.index > 0 ? motion_of(m.particles, blocks[first], blocks[first + 1])
-                  : std::vector<double>{},
-      s.index + 1 < s.count ? motion_of(m.particles, blocks[last], blocks[last + 1])
-                            : std::vector<double>{});
-  if (s.index > 0) set_motion(m.particles, 0, s.owned_begin, from_previous);
-  if (s.index + 1 < s.count) set_motion(m.particles, s.owned_end, m.particles.size(), from_next);
+      motion_of(m.particles, s.send_previous), motion_of(m.particles, s.send_next));
+  set_motion(m.particles, s.receive_previous, from_previous);
+  set_motion(m.particles, s.receive_next, from_next);
   const size_t recorded = m.cracks.size();
   step_as_slab(m, [&](Model& model) { sum_every_slabs_wall_contacts(model, links); });
   keep_own_cracks(s, recorded);

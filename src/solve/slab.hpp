@@ -17,13 +17,16 @@
 //   - the ghosts move on incomplete loads, and are overwritten before the next step.
 // Each particle's loads are so summed from the same terms in the same order as in the whole
 // model, and every slab sums the walls' contacts of all slabs in the whole model's order.
-// Cracks are recorded by the slab that owns the pair's first block.
+// The few pairs that reach beyond the next block (bonds longer than a cell) run after all
+// blocks, in the whole model's order, in every slab that owns one of their particles; the
+// other particle, if not in the slab's blocks, is a far ghost, sent each step by its owner.
+// Cracks are recorded by the slab that owns the pair's first particle.
 //
 // Neighbour builds are decided together (any slab's particles or a wall moved half the skin)
 // and done on the whole model, gathered on every process from the slabs, which are then cut
 // again: memory for the whole model is needed at each build, and the builds do not share
-// their work. Smooth joints, an energy budget and pairs that reach beyond the next block are
-// not decomposed yet: cut_slab refuses them.
+// their work. Smooth joints and an energy budget are not decomposed yet: cut_slab refuses
+// them.
 #include <cstdint>
 #include <functional>
 #include <utility>
@@ -49,23 +52,33 @@ struct SlabLinks {
 };
 
 struct Slab {
-  Model model;                      // this slab's blocks and the ghost blocks on either side
-  int index = 0, count = 1;         // which slab of how many
-  uint32_t first_particle = 0;      // the whole model's index of model's particle 0
-  uint32_t owned_begin = 0;         // this slab's own particles: [owned_begin, owned_end)
-  uint32_t owned_end = 0;           //   of model.particles
-  uint32_t owned_pairs_begin = 0;   // the pairs this slab owns (those of its own blocks):
-                                    //   [owned_pairs_begin, model.interactions.pairs.size())
+  Model model;              // this slab's blocks, the ghost blocks on either side, far ghosts
+  int index = 0, count = 1; // which slab of how many
+  // model's particles [0, block_particles) are the whole model's from first_particle on, in
+  // blocks; those after them (far ghosts) are the whole model's far_ghosts, in order.
+  uint32_t first_particle = 0, block_particles = 0;
+  std::vector<uint32_t> far_ghosts;
+  uint32_t owned_begin = 0; // this slab's own particles: [owned_begin, owned_end) of
+  uint32_t owned_end = 0;   //   model.particles; a pair or bond is this slab's when its i is
   std::vector<uint32_t> bond_index; // the whole model's index of each of model.bonds
-  // Of the whole model, alike in every slab: its bond count, its blocks, its applied loads,
-  // and the cracks recorded before the cut (each slab's later ones are in model.cracks, with
-  // the whole model's index of the broken bond in crack_bond).
+  // Each step, this slab sends the motion of its particles send_previous and send_next to
+  // the neighbouring slabs and receives that of its ghosts receive_previous and receive_next.
+  std::vector<uint32_t> send_previous, send_next, receive_previous, receive_next;
+  // Of the whole model, alike in every slab: its sizes, its blocks, its applied loads, and
+  // the cracks recorded before the cut (each slab's later ones are in model.cracks, with the
+  // whole model's index of the broken bond in crack_bond).
   size_t whole_particles = 0, whole_bonds = 0;
   std::vector<uint32_t> whole_blocks;
   std::vector<AppliedLoad> whole_loads;
   std::vector<Crack> cracks_before;
   std::vector<uint32_t> crack_bond;
   std::vector<bool> known_broken; // by bond of model.bonds: broken when last looked at
+
+  bool owns(uint32_t particle) const { return particle >= owned_begin && particle < owned_end; }
+  // The whole model's index of model's particle k.
+  uint32_t whole_index(uint32_t k) const {
+    return k < block_particles ? first_particle + k : far_ghosts[k - block_particles];
+  }
 };
 
 // The blocks at which slabs 1 .. count - 1 of the whole model begin (each odd), chosen so
@@ -74,8 +87,8 @@ struct Slab {
 std::vector<uint32_t> slab_starts(const Model& whole, int count);
 
 // Slab index of count of the whole model, whose neighbour lists must be built. Throws
-// std::invalid_argument for what is not decomposed yet (smooth joints, an energy budget,
-// pairs that reach beyond the next block) and for too many slabs.
+// std::invalid_argument for what is not decomposed yet (smooth joints, an energy budget) and
+// for too many slabs.
 Slab cut_slab(const Model& whole, int index, int count);
 
 // One time step of the slab, every process at once.
