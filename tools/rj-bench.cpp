@@ -114,6 +114,10 @@ int main(int argc, char** argv) {
     j["cracks"] = r.cracks;
     j["axial_stress_pa"] = printed(r.axial_stress_pa, 5);
     j["ranks"] = r.slabs;
+    if (r.slabs > 1) {
+      j["ghost_particles"] = r.ghost_particles;
+      j["halo_bytes_per_step"] = r.halo_bytes_per_step;
+    }
     std::fputs((j.dump() + "\n").c_str(), stdout);
     return 0;
   });

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <omp.h>
 
@@ -76,6 +77,19 @@ BenchmarkResult run_benchmark(const BenchmarkSpec& spec, const Progress& progres
     const auto t2 = std::chrono::steady_clock::now();
     out.wall_s = std::chrono::duration<double>(t2 - t1).count();
     if (spec.after_timing) spec.after_timing();
+    const uint64_t mine[2] = {slab.receive_previous.size() + slab.receive_next.size(),
+                              slab.model.interactions.wall_contacts.size()};
+    std::vector<char> bytes(sizeof(mine));
+    std::memcpy(bytes.data(), mine, sizeof(mine));
+    size_t walls = 0;
+    for (const std::vector<char>& part : spec.slabs->gather_all(bytes)) {
+      uint64_t theirs[2];
+      std::memcpy(theirs, part.data(), sizeof(theirs));
+      out.ghost_particles += theirs[0];
+      walls += theirs[1];
+    }
+    out.halo_bytes_per_step = out.ghost_particles * 9 * sizeof(double) +
+                              walls * 44 * static_cast<size_t>(spec.slabs->count);
     m = gather_whole(slab, *spec.slabs);
     out.slabs = spec.slabs->count;
   } else {

@@ -40,6 +40,11 @@ struct BenchmarkResult {
   double axial_stress_pa = 0.0; // on the top platen at the end
   int64_t neighbor_builds = 0;
   int slabs = 1;
+  // With slabs: what all ranks receive each step, summed: ghost particles (9 doubles each),
+  // and bytes (the ghosts', and every rank's copy of all wall contacts, 44 bytes each), at
+  // the end of the run.
+  size_t ghost_particles = 0;
+  size_t halo_bytes_per_step = 0;
 };
 
 BenchmarkResult run_benchmark(const BenchmarkSpec& spec, const Progress& progress = {});
