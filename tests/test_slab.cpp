@@ -175,7 +175,18 @@ TEST(Slabs, TwoAndFourSlabsStepAsTheWholeModelBitForBit) {
     EXPECT_TRUE(same_bits(many.particles.f, one.particles.f));
     ASSERT_EQ(many.bonds.size(), one.bonds.size());
     for (size_t k = 0; k < one.bonds.size(); ++k) {
-      ASSERT_EQ(std::memcmp(&many.bonds[k], &one.bonds[k], sizeof(ParallelBond)), 0) << k;
+      const ParallelBond &a = many.bonds[k], &b = one.bonds[k];
+      ASSERT_EQ(a.i, b.i) << k;
+      ASSERT_EQ(a.j, b.j) << k;
+      ASSERT_EQ(a.broken, b.broken) << k;
+      ASSERT_TRUE(same_bits(
+          std::vector<double>{a.normal_force, a.twist_moment, a.tensile_strength, a.shear_strength},
+          std::vector<double>{b.normal_force, b.twist_moment, b.tensile_strength,
+                              b.shear_strength}))
+          << k;
+      ASSERT_TRUE(same_bits(std::vector<Vec3>{a.shear_force, a.bending_moment},
+                            std::vector<Vec3>{b.shear_force, b.bending_moment}))
+          << k;
     }
     ASSERT_EQ(many.cracks.size(), one.cracks.size());
     for (size_t k = 0; k < one.cracks.size(); ++k) {

@@ -121,7 +121,10 @@ SlabLinks Ranks::slab_links() const {
 
 Ranks::Ranks(int& argc, char**& argv) {
 #ifdef RJ_WITH_MPI
-  MPI_Init(&argc, &argv);
+  // Each rank runs OpenMP threads; only the main thread calls MPI (outside the parallel
+  // regions of the step).
+  int provided = MPI_THREAD_SINGLE;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
   MPI_Comm_rank(MPI_COMM_WORLD, &share_.index);
   MPI_Comm_size(MPI_COMM_WORLD, &share_.count);
   several_ranks = share_.count > 1;
