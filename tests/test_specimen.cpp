@@ -468,16 +468,25 @@ TEST(Tools, BenchPrintsOneJsonLine) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
   const nlohmann::ordered_json j = nlohmann::ordered_json::parse(r.out);
-  EXPECT_EQ(keys_of(j), (std::vector<std::string>{"particles", "bonds_per_particle", "coordination",
-                                                  "pairs_per_particle", "steps", "threads",
-                                                  "genesis_s", "wall_s", "particle_steps_per_s",
-                                                  "peak_rss_bytes", "baseline_rss_bytes",
-                                                  "loop_peak_rss_bytes", "loop_bytes_per_particle",
-                                                  "neighbor_builds", "cracks", "axial_stress_pa"}));
+  EXPECT_EQ(keys_of(j),
+            (std::vector<std::string>{
+                "particles", "bonds_per_particle", "coordination", "pairs_per_particle", "steps",
+                "threads", "genesis_s", "wall_s", "particle_steps_per_s", "peak_rss_bytes",
+                "baseline_rss_bytes", "loop_peak_rss_bytes", "loop_bytes_per_particle",
+                "neighbor_builds", "cracks", "axial_stress_pa", "ranks"}));
   EXPECT_GT(j.at("particles").get<size_t>(), 50u);
   EXPECT_EQ(j.at("steps"), 5);
   EXPECT_EQ(j.at("threads"), 1);
+  EXPECT_EQ(j.at("ranks"), 1); // one process: the model is not cut into slabs
   EXPECT_GT(j.at("bonds_per_particle").get<double>(), 1.0);
+  for (const char* bad : {"0", "-1e-7", "0.5", "nan"}) {
+    const auto b =
+        dir.run("rj-bench", std::string("--particles 100 --steps 5 -q --strain-per-step ") + bad);
+    EXPECT_EQ(b.code, 1) << bad;
+    EXPECT_NE(b.err.find("--strain-per-step must be above 0 and below 0.01"), std::string::npos)
+        << b.err;
+    EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;
+  }
 }
 
 // The material file, the packing and rj-specimen accepted different porosities (0.2-0.6,
