@@ -1,7 +1,14 @@
 #pragma once
 // Small models for the verification tests.
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
 #include "model/model.hpp"
+#include "procedure/benchmark.hpp"
 #include "procedure/bonding.hpp"
+#include "procedure/compression.hpp"
+#include "procedure/pack.hpp"
 #include "solve/neighbors.hpp"
 
 namespace rj::test {
@@ -52,6 +59,40 @@ inline void add_bond(Model& m, uint32_t i, uint32_t j, double tensile, double sh
   b.shear_strength = shear;
   m.bonds.push_back(b);
   invalidate_neighbors(m);
+}
+
+// This process's scratch folder, named after the test file, removed when the process ends
+// (every test is a process of its own under ctest).
+inline std::filesystem::path scratch_dir(const std::string& name) {
+  struct Scratch {
+    std::filesystem::path path;
+    explicit Scratch(const std::string& n)
+        : path(std::filesystem::temp_directory_path() / (n + "_" + std::to_string(::getpid()))) {
+      std::filesystem::create_directories(path);
+    }
+    ~Scratch() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  };
+  static const Scratch scratch(name);
+  return scratch.path;
+}
+
+// A bonded packing of about 3,000 particles (26 x 26 x 52 mm, Rmin 1 mm, seed 7) whose platens
+// compress it fast enough that bonds break within 2,000 steps.
+inline Model packing_under_fast_compression(double bond_gap) {
+  BoxPacking spec;
+  spec.rmin = 1e-3;
+  spec.size = Vec3(0.026, 0.026, 0.052);
+  spec.seed = 7;
+  spec.expansion_stages = 10;
+  spec.steps_per_stage = 100;
+  spec.max_settle_steps = 3000;
+  Model m = pack_box(benchmark_material(), spec);
+  install_bonds(m, bond_gap);
+  start_platen_compression(m, 2e-6);
+  return m;
 }
 
 } // namespace rj::test

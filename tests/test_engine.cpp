@@ -9,6 +9,7 @@
 
 #include "detect/neighbor_pairs.hpp"
 #include "model/random.hpp"
+#include "model_fixtures.hpp"
 #include "procedure/benchmark.hpp"
 #include "procedure/bonding.hpp"
 #include "procedure/compression.hpp"
@@ -22,38 +23,13 @@ using namespace rj;
 
 namespace {
 
-// This process's scratch folder, removed when the process ends (every test is a process of
-// its own under ctest).
 std::filesystem::path temp_dir() {
-  struct Scratch {
-    std::filesystem::path path =
-        std::filesystem::temp_directory_path() / ("rj_test_engine_" + std::to_string(::getpid()));
-    Scratch() { std::filesystem::create_directories(path); }
-    ~Scratch() {
-      std::error_code ignored;
-      std::filesystem::remove_all(path, ignored);
-    }
-  };
-  static const Scratch scratch;
-  return scratch.path;
+  return test::scratch_dir("rj_test_engine");
 }
 
 // A bonded packing of about 3,000 particles, made once; each test copies it.
 const Model& bonded_packing() {
-  static const Model model = [] {
-    BoxPacking spec;
-    spec.rmin = 1e-3;
-    spec.size = Vec3(0.026, 0.026, 0.052);
-    spec.seed = 7;
-    spec.expansion_stages = 10;
-    spec.steps_per_stage = 100;
-    spec.max_settle_steps = 3000;
-    Material mat = benchmark_material();
-    Model m = pack_box(mat, spec);
-    install_bonds(m, 0.3e-3);
-    start_platen_compression(m, 2e-6); // fast enough that bonds break within 2,000 steps
-    return m;
-  }();
+  static const Model model = test::packing_under_fast_compression(0.3e-3);
   return model;
 }
 

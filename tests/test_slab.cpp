@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "detect/neighbor_pairs.hpp"
+#include "model_fixtures.hpp"
 #include "procedure/benchmark.hpp"
 #include "procedure/bonding.hpp"
 #include "procedure/compression.hpp"
@@ -26,17 +27,7 @@ using namespace rj;
 namespace {
 
 std::filesystem::path temp_dir() {
-  struct Scratch {
-    std::filesystem::path path =
-        std::filesystem::temp_directory_path() / ("rj_test_slab_" + std::to_string(::getpid()));
-    Scratch() { std::filesystem::create_directories(path); }
-    ~Scratch() {
-      std::error_code ignored;
-      std::filesystem::remove_all(path, ignored);
-    }
-  };
-  static const Scratch scratch;
-  return scratch.path;
+  return test::scratch_dir("rj_test_slab");
 }
 
 // A bonded packing of about 3,000 particles compressed between platens fast enough that bonds
@@ -45,16 +36,7 @@ std::filesystem::path temp_dir() {
 // that their pairs reach beyond the next layer (in rj-bench's packings a few do).
 const Model& bonded_packing() {
   static const Model model = [] {
-    BoxPacking spec;
-    spec.rmin = 1e-3;
-    spec.size = Vec3(0.026, 0.026, 0.052);
-    spec.seed = 7;
-    spec.expansion_stages = 10;
-    spec.steps_per_stage = 100;
-    spec.max_settle_steps = 3000;
-    Material mat = benchmark_material();
-    Model m = pack_box(mat, spec);
-    install_bonds(m, 0.3e-3);
+    Model m = test::packing_under_fast_compression(0.3e-3);
     const Particles& p = m.particles;
     const double rmax = *std::max_element(p.r.begin(), p.r.end());
     int long_bonds = 0;
@@ -63,12 +45,12 @@ const Model& bonded_packing() {
       if (std::abs(d.z()) < 2.0 * rmax + 0.5e-3 || long_bonds == 400) continue;
       ParallelBond bond;
       bond.i = i, bond.j = j;
-      bond.tensile_strength = mat.bond.tensile_mean;
-      bond.shear_strength = mat.bond.shear_mean;
+      bond.tensile_strength = m.material.bond.tensile_mean;
+      bond.shear_strength = m.material.bond.shear_mean;
       m.bonds.push_back(bond);
       ++long_bonds;
     }
-    start_platen_compression(m, 2e-6);
+    invalidate_neighbors(m);
     update_neighbors(m);
     return m;
   }();
