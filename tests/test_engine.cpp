@@ -9,6 +9,7 @@
 
 #include "detect/neighbor_pairs.hpp"
 #include "model/random.hpp"
+#include "model_compare.hpp"
 #include "model_fixtures.hpp"
 #include "procedure/benchmark.hpp"
 #include "procedure/bonding.hpp"
@@ -33,35 +34,7 @@ const Model& bonded_packing() {
   return model;
 }
 
-template <class T> bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
-
-void expect_identical(const Model& a, const Model& b) {
-  ASSERT_EQ(a.particles.size(), b.particles.size());
-  EXPECT_TRUE(same_bits(a.particles.id, b.particles.id));
-  EXPECT_TRUE(same_bits(a.particles.x, b.particles.x));
-  EXPECT_TRUE(same_bits(a.particles.v, b.particles.v));
-  EXPECT_TRUE(same_bits(a.particles.w, b.particles.w));
-  ASSERT_EQ(a.bonds.size(), b.bonds.size());
-  for (size_t k = 0; k < a.bonds.size(); ++k) {
-    ASSERT_EQ(std::memcmp(&a.bonds[k].normal_force, &b.bonds[k].normal_force, sizeof(double)), 0);
-    ASSERT_TRUE(same_bits(std::vector<Vec3>{a.bonds[k].shear_force, a.bonds[k].bending_moment},
-                          std::vector<Vec3>{b.bonds[k].shear_force, b.bonds[k].bending_moment}));
-    ASSERT_EQ(a.bonds[k].broken, b.bonds[k].broken);
-  }
-  ASSERT_EQ(a.cracks.size(), b.cracks.size());
-  for (size_t k = 0; k < a.cracks.size(); ++k) {
-    EXPECT_EQ(a.cracks[k].id_i, b.cracks[k].id_i);
-    EXPECT_EQ(a.cracks[k].step, b.cracks[k].step);
-  }
-  for (size_t w = 0; w < a.walls.size(); ++w) {
-    EXPECT_EQ(std::memcmp(a.walls[w].point.data(), b.walls[w].point.data(), 24), 0);
-    EXPECT_EQ(std::memcmp(a.walls[w].force.data(), b.walls[w].force.data(), 24), 0);
-  }
-  EXPECT_EQ(a.step, b.step);
-  EXPECT_EQ(std::memcmp(&a.time, &b.time, sizeof(double)), 0);
-}
+using test::expect_identical;
 
 } // namespace
 

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "detect/neighbor_pairs.hpp"
+#include "model_compare.hpp"
 #include "model_fixtures.hpp"
 #include "procedure/benchmark.hpp"
 #include "procedure/bonding.hpp"
@@ -113,10 +114,6 @@ Model stepped_in_slabs(const Model& whole, int count, int64_t steps) {
   return result;
 }
 
-template <class T> bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
-
 std::string file_bytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -149,39 +146,7 @@ TEST(Slabs, TwoAndFourSlabsStepAsTheWholeModelBitForBit) {
   for (int count : {2, 4}) {
     SCOPED_TRACE(count);
     const Model many = stepped_in_slabs(start, count, 2000);
-    ASSERT_EQ(many.particles.size(), one.particles.size());
-    EXPECT_TRUE(same_bits(many.particles.id, one.particles.id));
-    EXPECT_TRUE(same_bits(many.particles.x, one.particles.x));
-    EXPECT_TRUE(same_bits(many.particles.v, one.particles.v));
-    EXPECT_TRUE(same_bits(many.particles.w, one.particles.w));
-    EXPECT_TRUE(same_bits(many.particles.f, one.particles.f));
-    ASSERT_EQ(many.bonds.size(), one.bonds.size());
-    for (size_t k = 0; k < one.bonds.size(); ++k) {
-      const ParallelBond &a = many.bonds[k], &b = one.bonds[k];
-      ASSERT_EQ(a.i, b.i) << k;
-      ASSERT_EQ(a.j, b.j) << k;
-      ASSERT_EQ(a.broken, b.broken) << k;
-      ASSERT_TRUE(same_bits(
-          std::vector<double>{a.normal_force, a.twist_moment, a.tensile_strength, a.shear_strength},
-          std::vector<double>{b.normal_force, b.twist_moment, b.tensile_strength,
-                              b.shear_strength}))
-          << k;
-      ASSERT_TRUE(same_bits(std::vector<Vec3>{a.shear_force, a.bending_moment},
-                            std::vector<Vec3>{b.shear_force, b.bending_moment}))
-          << k;
-    }
-    ASSERT_EQ(many.cracks.size(), one.cracks.size());
-    for (size_t k = 0; k < one.cracks.size(); ++k) {
-      EXPECT_EQ(many.cracks[k].id_i, one.cracks[k].id_i) << k;
-      EXPECT_EQ(many.cracks[k].id_j, one.cracks[k].id_j) << k;
-      EXPECT_EQ(many.cracks[k].step, one.cracks[k].step) << k;
-    }
-    for (size_t w = 0; w < one.walls.size(); ++w) {
-      EXPECT_EQ(std::memcmp(many.walls[w].point.data(), one.walls[w].point.data(), 24), 0);
-      EXPECT_EQ(std::memcmp(many.walls[w].force.data(), one.walls[w].force.data(), 24), 0);
-    }
-    EXPECT_EQ(many.step, one.step);
-    EXPECT_EQ(many.last_build_step, one.last_build_step);
+    test::expect_identical(many, one);
     const auto file = temp_dir() / ("slabs" + std::to_string(count) + ".vtp");
     save_model(file, many);
     EXPECT_TRUE(file_bytes(file) == file_bytes(reference)) << "the state files differ";
