@@ -75,7 +75,8 @@ struct MotionEnergy {
 // integrated; with Tracked, the energy budget kept as well (m.energy).
 template <bool Tracked> class Stepper {
 public:
-  explicit Stepper(Model& m, const WallSums& wall_sums = {})
+  // wall_sums: null, or the sums of a slab of a model (step_as_slab), which outlive the step.
+  explicit Stepper(Model& m, const WallSums* wall_sums = nullptr)
       : m_(m), wall_sums_(wall_sums), p_(m.particles), in_(m.interactions), mat_(m.material),
         dt_(m.dt), contact_inv_ratio_(1.0 / m.material.contact.stiffness_ratio),
         bond_inv_ratio_(1.0 / m.material.bond.stiffness_ratio),
@@ -700,7 +701,7 @@ private:
     m_.gouge_load_on_upper = leftover_gouge_load_;
     for (const Vec3& l : block_gouge_load_) m_.gouge_load_on_upper += l;
     if (wall_sums_) {
-      wall_sums_(m_); // a slab of a model: every slab's contacts, in their order
+      (*wall_sums_)(m_); // a slab of a model: every slab's contacts, in their order
     } else {
       for (Wall& w : m_.walls) {
         w.force.setZero();
@@ -827,7 +828,7 @@ private:
   }
 
   Model& m_;
-  const WallSums& wall_sums_;
+  const WallSums* wall_sums_;
   Particles& p_;
   Interactions& in_;
   const Material& mat_;
@@ -864,7 +865,7 @@ void step(Model& m) {
 
 void step_as_slab(Model& m, const WallSums& wall_sums) {
   if (m.energy.on) throw std::invalid_argument("a slab of a model keeps no energy budget");
-  Stepper<false>(m, wall_sums).run();
+  Stepper<false>(m, &wall_sums).run();
 }
 
 void cycle(Model& m, int64_t n) {

@@ -257,10 +257,15 @@ void build_lists(Model& m, const std::vector<ContactHistory>& pair_hist,
 } // namespace
 
 std::vector<ContactHistory> pair_histories(const Model& m) {
+  return pair_histories(m, 0, static_cast<uint32_t>(m.particles.size()));
+}
+
+std::vector<ContactHistory> pair_histories(const Model& m, uint32_t i_begin, uint32_t i_end) {
   std::vector<ContactHistory> h;
   const Interactions& in = m.interactions;
   const auto& id = m.particles.id;
   for (size_t k = 0; k < in.pairs.size(); ++k) {
+    if (in.pairs[k].i < i_begin || in.pairs[k].i >= i_end) continue;
     const Vec3& fs = in.contacts[k].shear_force;
     if (fs.isZero(0.0)) continue;
     const uint32_t a = id[in.pairs[k].i], b = id[in.pairs[k].j];

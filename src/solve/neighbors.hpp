@@ -33,6 +33,8 @@ struct ContactHistory {
   Vec3 shear_force; // pairs: on the particle of larger id; walls: on the particle
 };
 std::vector<ContactHistory> pair_histories(const Model& m);
+// Those of the pairs whose particle i is one of [i_begin, i_end) (a slab's own pairs).
+std::vector<ContactHistory> pair_histories(const Model& m, uint32_t i_begin, uint32_t i_end);
 std::vector<ContactHistory> wall_histories(const Model& m);
 
 // rebuild_neighbors with the contact histories given (keyed by ids, in any order) instead of

@@ -61,10 +61,6 @@ private:
   size_t pos_ = 0;
 };
 
-uint64_t id_key(uint32_t a, uint32_t b) {
-  return (static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
-}
-
 // The whole model without its neighbour lists, and the contact histories those lists held.
 struct Gathered {
   Model whole;
@@ -91,21 +87,14 @@ Gathered gather(const Slab& s, const SlabLinks& links) {
   // the others' are a neighbour's.
   std::vector<uint32_t> bond_at;
   std::vector<ParallelBond> bonds;
-  std::vector<ContactHistory> pair_hist;
-  for (size_t q = 0; q < in.pairs.size(); ++q) {
-    const Pair& pair = in.pairs[q];
-    if (!s.owns(pair.i)) continue;
-    if (pair.bond >= 0) {
-      ParallelBond bond = m.bonds[static_cast<size_t>(pair.bond)];
-      bond.i = s.whole_index(bond.i), bond.j = s.whole_index(bond.j);
-      bonds.push_back(bond);
-      bond_at.push_back(s.bond_index[static_cast<size_t>(pair.bond)]);
-    }
-    const Vec3& fs = in.contacts[q].shear_force;
-    if (fs.isZero(0.0)) continue;
-    const uint32_t ia = p.id[pair.i], ib = p.id[pair.j];
-    pair_hist.push_back({id_key(ia, ib), ib > ia ? fs : Vec3(-fs)});
+  for (const Pair& pair : in.pairs) {
+    if (!s.owns(pair.i) || pair.bond < 0) continue;
+    ParallelBond bond = m.bonds[static_cast<size_t>(pair.bond)];
+    bond.i = s.whole_index(bond.i), bond.j = s.whole_index(bond.j);
+    bonds.push_back(bond);
+    bond_at.push_back(s.bond_index[static_cast<size_t>(pair.bond)]);
   }
+  const std::vector<ContactHistory> pair_hist = pair_histories(m, s.owned_begin, s.owned_end);
   out.put_range(bond_at, 0, bond_at.size());
   out.put_range(bonds, 0, bonds.size());
   out.put_range(pair_hist, 0, pair_hist.size());
