@@ -119,6 +119,23 @@ std::string file_bytes(const std::filesystem::path& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// The model after `steps` steps in one process on one thread.
+Model stepped_whole(const Model& start, int64_t steps) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  Model m = start;
+  cycle(m, steps);
+  omp_set_num_threads(saved);
+  return m;
+}
+
+// The bytes of the model's state file.
+std::string state_bytes(const Model& m, const std::string& name) {
+  const auto file = temp_dir() / name;
+  save_model(file, m);
+  return file_bytes(file);
+}
+
 } // namespace
 
 // 2,000 steps of a bonded compression, with bonds breaking and the lists built again on the
@@ -127,11 +144,7 @@ std::string file_bytes(const std::filesystem::path& path) {
 // state file is the whole model's, byte for byte.
 TEST(Slabs, TwoAndFourSlabsStepAsTheWholeModelBitForBit) {
   const Model& start = bonded_packing();
-  const int saved = omp_get_max_threads();
-  omp_set_num_threads(1);
-  Model one = start;
-  cycle(one, 2000);
-  omp_set_num_threads(saved);
+  const Model one = stepped_whole(start, 2000);
   ASSERT_GT(one.cracks.size(), 20u) << "the test should break bonds";
   ASSERT_GT(one.last_build_step, 0) << "the test should build the lists again";
   const Interactions& in = start.interactions;
@@ -140,16 +153,14 @@ TEST(Slabs, TwoAndFourSlabsStepAsTheWholeModelBitForBit) {
   size_t far = 0;
   for (int k = 0; k < 4; ++k) far += cut_slab(start, k, 4).far_ghosts.size();
   ASSERT_GT(far, 0u) << "the test should have pairs that reach into the slab after the next";
-  const auto reference = temp_dir() / "whole.vtp";
-  save_model(reference, one);
+  const std::string reference = state_bytes(one, "whole.vtp");
 
   for (int count : {2, 4}) {
     SCOPED_TRACE(count);
     const Model many = stepped_in_slabs(start, count, 2000);
     test::expect_identical(many, one);
-    const auto file = temp_dir() / ("slabs" + std::to_string(count) + ".vtp");
-    save_model(file, many);
-    EXPECT_TRUE(file_bytes(file) == file_bytes(reference)) << "the state files differ";
+    EXPECT_TRUE(state_bytes(many, "slabs" + std::to_string(count) + ".vtp") == reference)
+        << "the state files differ";
   }
 }
 
@@ -157,33 +168,18 @@ TEST(Slabs, TwoAndFourSlabsStepAsTheWholeModelBitForBit) {
 // the whole model had stepped there from the start; and the other way round.
 TEST(Slabs, AStateWrittenByFourSlabsContinuesInOneProcessAndBack) {
   const Model& start = bonded_packing();
-  const int saved = omp_get_max_threads();
-  omp_set_num_threads(1);
-  Model straight = start;
-  cycle(straight, 2000);
-  const auto reference = temp_dir() / "straight.vtp";
-  save_model(reference, straight);
+  const std::string reference = state_bytes(stepped_whole(start, 2000), "straight.vtp");
 
   const auto half = temp_dir() / "four-slabs-1000.vtp";
   save_model(half, stepped_in_slabs(start, 4, 1000));
-  Model resumed = load_model(half);
-  cycle(resumed, 1000);
-  omp_set_num_threads(saved);
-  const auto file = temp_dir() / "resumed.vtp";
-  save_model(file, resumed);
-  EXPECT_TRUE(file_bytes(file) == file_bytes(reference)) << "4 slabs, then one process";
+  EXPECT_TRUE(state_bytes(stepped_whole(load_model(half), 1000), "resumed.vtp") == reference)
+      << "4 slabs, then one process";
 
-  Model first_half = start;
-  omp_set_num_threads(1);
-  cycle(first_half, 1000);
-  omp_set_num_threads(saved);
   const auto one_half = temp_dir() / "one-1000.vtp";
-  save_model(one_half, first_half);
-  const Model loaded = load_model(one_half);
-  Model in_slabs = stepped_in_slabs(loaded, 4, 1000);
-  const auto file2 = temp_dir() / "resumed-in-slabs.vtp";
-  save_model(file2, in_slabs);
-  EXPECT_TRUE(file_bytes(file2) == file_bytes(reference)) << "one process, then 4 slabs";
+  save_model(one_half, stepped_whole(start, 1000));
+  EXPECT_TRUE(state_bytes(stepped_in_slabs(load_model(one_half), 4, 1000),
+                          "resumed-in-slabs.vtp") == reference)
+      << "one process, then 4 slabs";
 }
 
 // Each slab holds about its share of the pairs and particles, and begins at an odd block.
